@@ -1,0 +1,341 @@
+// demcrete law --history FILE.csv [--set KEY=VALUE]...  (SPEC 7, single-link driver)
+//
+// Plays a prescribed history of opening u = D - D_init, tangential displacement
+// s and relative rotation theta (absolute values per row; the increments are
+// the differences between rows, from a link at rest) on one link between two
+// DEs, and prints u_m,F_n,F_s,M,state per row. The link frame is fixed: normal
+// along x, the tangential displacement along y, the rotation about z; F_s and M
+// are the components of the shear force and moment on the second DE along y and
+// z. Once the link is broken (tension rupture, steel rupture or loss of cohesion
+// in shear) the pair becomes a compression-only frictional contact (SPEC 3.4) on
+// the overlap r1 + r2 - D.
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "core/params.hpp"
+#include "laws/concrete_law.hpp"
+#include "laws/contact_law.hpp"
+#include "laws/link_state.hpp"
+#include "laws/steel_law.hpp"
+
+namespace demcrete::app {
+namespace {
+
+struct LawOptions {
+  std::string history_file;
+  std::vector<std::string> sets;
+};
+
+struct DriverSetup {
+  ConcreteParams concrete;
+  SteelParams steel;
+  LinkDriverParams link;
+  bool steel_link = false;  // link.material = "steel": SPEC 3.6 instead of 3.1-3.3
+};
+
+struct HistoryRow {
+  double opening;     // m, u = D - D_init
+  double tangential;  // m, s
+  double rotation;    // rad, theta
+};
+
+std::string trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  const auto last = text.find_last_not_of(" \t\r\n");
+  return text.substr(first, last - first + 1);
+}
+
+// A whole-string finite number, or false.
+bool parse_number(const std::string& text, double& value) {
+  if (text.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && errno != ERANGE && std::isfinite(value);
+}
+
+// ---- --set ---------------------------------------------------------------
+// TODO(integration): use io/scenario apply_sets. Until the scenario loader
+// (src/io/scenario.*) lands, this is a minimal key -> field map for the keys
+// the single-link driver uses, with the same range rules.
+
+struct SetValue {
+  enum class Kind { Number, Boolean, String } kind;
+  double number = 0.0;
+  bool boolean = false;
+  std::string text;  // the string (unquoted), or the raw value for messages
+};
+
+// number | true | false | "quoted" | 'quoted' | bare string
+SetValue parse_set_value(const std::string& raw) {
+  const std::string value = trim(raw);
+  SetValue out{SetValue::Kind::String, 0.0, false, value};
+  if (value.size() >= 1 && (value.front() == '"' || value.front() == '\'')) {
+    if (value.size() < 2 || value.back() != value.front())
+      throw InputError("--set", 0, "unterminated quoted value " + value + "; expected a closing " +
+                                       std::string(1, value.front()));
+    out.text = value.substr(1, value.size() - 2);
+    return out;
+  }
+  if (value == "true" || value == "false") {
+    out.kind = SetValue::Kind::Boolean;
+    out.boolean = value == "true";
+    return out;
+  }
+  if (parse_number(value, out.number)) out.kind = SetValue::Kind::Number;
+  return out;
+}
+
+// Allowed range of a number key: lower bound (open or closed), optional upper bound.
+struct NumberKey {
+  const char* key;
+  double* field;
+  double lower;
+  bool lower_open;   // value must be > lower (else >= lower)
+  double upper;      // NaN: none
+  bool upper_open;   // value must be < upper (else <= upper)
+};
+
+std::string range_text(const NumberKey& k) {
+  std::string text = std::string("a number ") + (k.lower_open ? "> " : ">= ");
+  char bound[64];
+  std::snprintf(bound, sizeof bound, "%g", k.lower);
+  text += bound;
+  if (!std::isnan(k.upper)) {
+    std::snprintf(bound, sizeof bound, "%g", k.upper);
+    text += std::string(" and ") + (k.upper_open ? "< " : "<= ") + bound;
+  }
+  return text;
+}
+
+void apply_set(DriverSetup& setup, const std::string& assignment) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos)
+    throw InputError("--set", 0, "'" + assignment + "' is not KEY=VALUE; expected e.g. concrete.zeta1=10");
+  const std::string key = trim(assignment.substr(0, equals));
+  const SetValue value = parse_set_value(assignment.substr(equals + 1));
+  ConcreteParams& c = setup.concrete;
+  SteelParams& s = setup.steel;
+  LinkDriverParams& l = setup.link;
+  const double none = std::nan("");
+  // SPEC 3.8 keys; ranges: stiffnesses, strengths and ratios that divide must be > 0,
+  // lambda >= 1 (a link needs D <= lambda (R_i + R_j) at contact), angles in [0, 90).
+  const NumberKey numbers[] = {
+      {"concrete.density_kg_m3", &c.density_kg_m3, 0.0, true, none, false},
+      {"concrete.young_pa", &c.young_pa, 0.0, true, none, false},
+      {"concrete.ks_over_kn", &c.ks_over_kn, 0.0, false, none, false},
+      {"concrete.cohesion_pa", &c.cohesion_pa, 0.0, false, none, false},
+      {"concrete.friction_deg", &c.friction_deg, 0.0, false, 90.0, true},
+      {"concrete.softening", &c.softening, 0.0, true, none, false},
+      {"concrete.tension_ratio", &c.tension_ratio, 0.0, true, none, false},
+      {"concrete.zeta1", &c.zeta1, 0.0, true, none, false},
+      {"concrete.zeta2", &c.zeta2, 0.0, true, none, false},
+      {"concrete.sigma_c1_pa", &c.sigma_c1_pa, 0.0, true, none, false},
+      {"concrete.eps_c2", &c.eps_c2, 0.0, false, none, false},
+      {"concrete.unload_ratio", &c.unload_ratio, 0.0, true, none, false},
+      {"concrete.rolling_stiffness", &c.rolling_stiffness, 0.0, false, none, false},
+      {"concrete.moment_limit", &c.moment_limit, 0.0, false, none, false},
+      {"concrete.interaction_range", &c.interaction_range, 1.0, false, none, false},
+      {"steel.young_pa", &s.young_pa, 0.0, true, none, false},
+      {"steel.yield_pa", &s.yield_pa, 0.0, true, none, false},
+      {"steel.rupture_strain", &s.rupture_strain, 0.0, true, none, false},
+      {"steel.density_kg_m3", &s.density_kg_m3, 0.0, true, none, false},
+      {"steel.hardening_ratio", &s.hardening_ratio, 0.0, false, 1.0, true},
+      {"link.r1_m", &l.r1_m, 0.0, true, none, false},
+      {"link.r2_m", &l.r2_m, 0.0, true, none, false},
+      {"link.d_init_m", &l.d_init_m, 0.0, false, none, false},
+  };
+  for (const NumberKey& k : numbers) {
+    if (key != k.key) continue;
+    if (value.kind != SetValue::Kind::Number)
+      throw InputError("--set", 0, key + " = " + value.text + " is not a number; expected " + range_text(k));
+    const double x = value.number;
+    const bool below = k.lower_open ? !(x > k.lower) : !(x >= k.lower);
+    const bool above = !std::isnan(k.upper) && (k.upper_open ? !(x < k.upper) : !(x <= k.upper));
+    if (below || above)
+      throw InputError("--set", 0, key + " = " + value.text + " is out of range; expected " + range_text(k));
+    *k.field = x;
+    return;
+  }
+  if (key == "concrete.shear_breaks_link") {
+    if (value.kind != SetValue::Kind::Boolean)
+      throw InputError("--set", 0, key + " = " + value.text + " is not a boolean; expected true or false");
+    c.shear_breaks_link = value.boolean;
+    return;
+  }
+  if (key == "concrete.law") {
+    if (value.kind == SetValue::Kind::String && value.text == "hardening") { c.law = ConcreteLaw::Hardening; return; }
+    if (value.kind == SetValue::Kind::String && value.text == "brittle") { c.law = ConcreteLaw::Brittle; return; }
+    throw InputError("--set", 0, key + " = " + value.text + " is not a law; expected \"hardening\" or \"brittle\"");
+  }
+  if (key == "link.material") {
+    if (value.kind == SetValue::Kind::String && value.text == "concrete") { setup.steel_link = false; return; }
+    if (value.kind == SetValue::Kind::String && value.text == "steel") { setup.steel_link = true; return; }
+    throw InputError("--set", 0, key + " = " + value.text + " is not a material; expected \"concrete\" or \"steel\"");
+  }
+  throw InputError("--set", 0, "unknown key '" + key + "'; the law driver accepts concrete.*, steel.* (SPEC 3.8), "
+                               "link.r1_m, link.r2_m, link.d_init_m and link.material");
+}
+
+// ---- history CSV ---------------------------------------------------------
+
+std::vector<std::string> split_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string::size_type start = 0;
+  while (true) {
+    const auto comma = line.find(',', start);
+    cells.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
+    if (comma == std::string::npos) return cells;
+    start = comma + 1;
+  }
+}
+
+std::vector<HistoryRow> read_history(const std::string& file) {
+  std::ifstream in(file);
+  if (!in)
+    throw InputError(file, 0, "cannot open the history file; expected a readable CSV with header u_m,s_m,theta_rad");
+  static const char* const kColumns[3] = {"u_m", "s_m", "theta_rad"};
+  static const char* const kUnits[3] = {"m", "m", "rad"};
+  std::string line;
+  long line_number = 0;
+  if (!std::getline(in, line))
+    throw InputError(file, 1, "the file is empty; expected the header u_m,s_m,theta_rad");
+  ++line_number;
+  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark
+  const auto header = split_cells(line);
+  if (header.size() != 3 || header[0] != kColumns[0] || header[1] != kColumns[1] || header[2] != kColumns[2])
+    throw InputError(file, 1, "header is '" + trim(line) + "'; expected u_m,s_m,theta_rad");
+
+  std::vector<HistoryRow> rows;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (trim(line).empty()) continue;
+    const auto cells = split_cells(line);
+    if (cells.size() != 3)
+      throw InputError(file, line_number, std::to_string(cells.size()) +
+                                              " cells; expected 3 (u_m,s_m,theta_rad)");
+    double values[3];
+    for (int k = 0; k < 3; ++k)
+      if (!parse_number(cells[k], values[k]))
+        throw InputError(file, line_number, std::string(kColumns[k]) + " is '" + cells[k] +
+                                                "'; expected a finite number in " + kUnits[k]);
+    rows.push_back({values[0], values[1], values[2]});
+  }
+  return rows;
+}
+
+// ---- the driver ----------------------------------------------------------
+
+double clean(double x) { return x + 0.0; }  // prints -0 as 0
+
+void play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows) {
+  const double r1 = setup.link.r1_m;
+  const double r2 = setup.link.r2_m;
+  const double d_init = setup.link.d_init_m > 0.0 ? setup.link.d_init_m : r1 + r2;
+  const auto concrete = concrete_link_constants(r1, r2, d_init, setup.concrete);
+  const auto steel = steel_link_constants(r1, r2, d_init, setup.steel);
+  // The contact a broken link becomes (SPEC 3.4): the K_n, K_s of its own law;
+  // the friction angle is the concrete's (the only one SPEC 3.8 gives for DE pairs).
+  const double contact_kn = setup.steel_link ? steel.normal_stiffness : concrete.normal_stiffness;
+  const double contact_ks = setup.steel_link ? steel.shear_stiffness : concrete.shear_stiffness;
+  const double tan_phi = concrete.tan_friction;
+  const double initial_overlap = r1 + r2 - d_init;  // exactly 0 for the default D_init = r1 + r2
+
+  const Vec3 tangent = Vec3::UnitY();
+  const Vec3 axis = Vec3::UnitZ();
+  LinkHistory history;
+  history.d_init = d_init;
+  history.flags = setup.steel_link ? kWasSteel : kWasCohesive;
+  Vec3 shear = Vec3::Zero();
+  Vec3 moment = Vec3::Zero();
+  HistoryRow previous{0.0, 0.0, 0.0};
+
+  std::fputs("u_m,F_n,F_s,M,state\n", stdout);
+  for (const HistoryRow& row : rows) {
+    const Vec3 tangential_increment = (row.tangential - previous.tangential) * tangent;
+    const Vec3 rotation_increment = (row.rotation - previous.rotation) * axis;
+    const double overlap = initial_overlap - row.opening;  // R_i + R_j - D
+    double normal_force = 0.0;
+    bool as_contact = history.state == LinkState::Broken;  // broken in an earlier row
+
+    if (!as_contact) {
+      normal_force = setup.steel_link ? steel_normal_force(steel, history, row.opening)
+                                      : concrete_normal_force(concrete, history, row.opening);
+      as_contact = history.state == LinkState::Broken;  // ruptured in this row: a contact from this row on
+    }
+    if (!as_contact) {
+      if (setup.steel_link) {
+        steel_shear_moment(steel, shear, moment, tangential_increment, rotation_increment);
+      } else {
+        const auto out = concrete_shear_moment(concrete, normal_force, shear, moment, tangential_increment,
+                                               rotation_increment);
+        if (out.cohesion_lost) {
+          // SPEC 3.2: in this same row a frictional contact: its normal force, the
+          // shear (already incremented) scaled to the Coulomb limit, no moment.
+          history.state = LinkState::Broken;
+          moment.setZero();
+          normal_force = overlap > 0.0 ? -contact_kn * overlap : 0.0;
+          scale_to_limit(shear, friction_limit(normal_force, tan_phi), contact_ks);
+        }
+      }
+    } else {
+      moment.setZero();  // contacts carry no moment (SPEC 3.4)
+      if (overlap > 0.0) {
+        normal_force =
+            frictional_contact(overlap, shear, tangential_increment, contact_kn, contact_ks, tan_phi).normal_force;
+      } else {
+        normal_force = 0.0;
+        shear.setZero();  // separated: the contact and its shear history end
+      }
+    }
+    std::printf("%.17g,%.17g,%.17g,%.17g,%s\n", clean(row.opening), clean(normal_force),
+                clean(shear.dot(tangent)), clean(moment.dot(axis)), link_state_name(history.state));
+    previous = row;
+  }
+}
+
+int run_law(const LawOptions& options) {
+  try {
+    DriverSetup setup;
+    for (const std::string& assignment : options.sets) apply_set(setup, assignment);
+    const auto rows = read_history(options.history_file);  // all input checked before any output
+    play_history(setup, rows);
+    std::fflush(stdout);
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", e.formatted().c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: internal: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+void add_law_command(CLI::App& app, int& status) {
+  auto options = std::make_shared<LawOptions>();
+  CLI::App* command = app.add_subcommand("law", "Play a prescribed u, s, theta history on one link (SPEC 7)");
+  command->add_option("--history", options->history_file, "CSV with header u_m,s_m,theta_rad, one row per step")
+      ->required();
+  command
+      ->add_option("--set", options->sets,
+                   "KEY=VALUE: concrete.*, steel.*, link.r1_m, link.r2_m, link.d_init_m, link.material")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  command->callback([options, &status] { status = run_law(*options); });
+}
+
+}  // namespace demcrete::app

@@ -1,0 +1,98 @@
+// demcrete run [SCENARIO.toml] [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]  (SPEC 7)
+#include <omp.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "io/scenario.hpp"
+#include "scenario/default_scenario.hpp"
+#include "scenario/scenarios.hpp"
+
+namespace demcrete::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RunOptions {
+  std::string scenario;
+  std::string out;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool quiet = false;
+};
+
+bool empty_or_missing(const fs::path& p) {
+  std::error_code ec;
+  return !fs::exists(p, ec) || (fs::is_directory(p, ec) && fs::is_empty(p, ec));
+}
+
+// Never destroys earlier results: an explicit --out must be new or empty; the
+// default out/<name> moves on to out/<name>-2, -3, ... and says so.
+fs::path choose_output_folder(const RunOptions& o, const std::string& name, bool quiet) {
+  if (!o.out.empty()) {
+    if (!empty_or_missing(o.out))
+      throw InputError(o.out, 0,
+                       "output folder exists and is not empty; nothing was written: give a new --out or remove it");
+    return o.out;
+  }
+  const fs::path base = fs::path("out") / name;
+  if (empty_or_missing(base)) return base;
+  for (int k = 2;; ++k) {
+    fs::path candidate = base.string() + "-" + std::to_string(k);
+    if (empty_or_missing(candidate)) {
+      if (!quiet) std::printf("note: %s holds earlier results; writing to %s\n", base.c_str(), candidate.c_str());
+      return candidate;
+    }
+  }
+}
+
+int run(const RunOptions& o) {
+  try {
+    const Scenario scenario = o.scenario.empty()
+                                  ? load_scenario_text(default_scenario_toml(), default_scenario_label(), ".", o.sets)
+                                  : load_scenario_file(o.scenario, o.sets);
+    const int threads = o.threads > 0 ? o.threads : scenario.params.simulation.threads;
+    if (threads > 0) omp_set_num_threads(threads);
+    const fs::path out = choose_output_folder(o, scenario.params.simulation.name, o.quiet);
+    std::unique_ptr<PreparedRun> prepared = prepare_run(scenario);  // reads every input: may still refuse
+    fs::create_directories(out);
+    RunSettings settings;
+    settings.out_dir = out.string();
+    settings.quiet = o.quiet;
+    settings.progress = !o.quiet && isatty(STDERR_FILENO);
+    if (!o.quiet)
+      std::printf("demcrete: scenario %s (%s), %d threads, results in %s\n", scenario.params.simulation.name.c_str(),
+                  scenario.file.c_str(), omp_get_max_threads(), out.c_str());
+    nlohmann::json summary = prepared->run(settings);
+    std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+    return 0;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "%s\n", e.formatted().c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: internal: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, int& status) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scenario (default: the embedded reference scenario)");
+  cmd->add_option("scenario", options->scenario, "Scenario file (TOML)");
+  cmd->add_option("--out", options->out, "Output folder (default out/<scenario name>); must be new or empty");
+  cmd->add_option("--set", options->sets, "Override a scenario key: --set section.key=VALUE (repeatable)");
+  cmd->add_option("--threads", options->threads, "OpenMP threads (default: simulation.threads, else all cores)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", options->quiet, "No progress line, no end-of-run report");
+  cmd->callback([options, &status]() { status = run(*options); });
+}
+
+}  // namespace demcrete::app

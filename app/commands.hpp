@@ -1,0 +1,12 @@
+// Each subcommand registers itself on the CLI11 app; its callback stores the
+// process exit status (0 ok, 2 bad input, 1 internal failure) in `status`.
+#pragma once
+namespace CLI { class App; }
+
+namespace demcrete::app {
+
+void add_run_command(CLI::App& app, int& status);      // demcrete run (cmd_run.cpp)
+void add_law_command(CLI::App& app, int& status);      // demcrete law (cmd_law.cpp)
+void add_formula_command(CLI::App& app, int& status);  // demcrete formula (cmd_formula.cpp)
+
+}  // namespace demcrete::app

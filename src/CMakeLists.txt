@@ -1,0 +1,6 @@
+# The engine is a library; the CLI, tests and benchmarks are thin users of it.
+file(GLOB_RECURSE DEMCRETE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(demcrete_lib STATIC ${DEMCRETE_SOURCES})
+target_include_directories(demcrete_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(demcrete_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt
+                      nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)

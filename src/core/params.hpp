@@ -1,0 +1,118 @@
+// Every model and run parameter, under the SPEC 3.8 names. Defaults marked
+// "provisional" are to be replaced by the calibration (issue 4); each default
+// and its reason is in docs/model.md.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace demcrete {
+
+enum class ConcreteLaw : std::uint8_t { Hardening, Brittle };
+
+struct ConcreteParams {            // [concrete]
+  ConcreteLaw law = ConcreteLaw::Hardening;
+  double density_kg_m3 = 2400.0;
+  double young_pa = 30e9;          // local E: K_n = E * R_avg
+  double ks_over_kn = 0.2;         // provisional
+  double cohesion_pa = 4e6;        // C
+  double friction_deg = 30.0;      // phi
+  double softening = 5.0;          // zeta
+  double tension_ratio = 0.1;      // gamma_t
+  double zeta1 = 10.0;
+  double zeta2 = 0.4;
+  double sigma_c1_pa = 30e6;       // provisional
+  double eps_c2 = 0.05;            // provisional
+  double unload_ratio = 2.0;       // kappa_u, provisional
+  double rolling_stiffness = 1.0;  // beta_r, provisional
+  double moment_limit = 0.1;       // eta, provisional
+  double interaction_range = 1.2;  // lambda, provisional
+  bool shear_breaks_link = true;
+};
+
+struct SteelParams {               // [steel]
+  double young_pa = 200e9;
+  double yield_pa = 500e6;
+  double rupture_strain = 0.10;
+  double density_kg_m3 = 7850.0;
+  double hardening_ratio = 0.0;    // post-yield stiffness / K_n (0: perfectly plastic)
+};
+
+enum class NoseShape : std::uint8_t { Flat, Hemispherical, Ogive };
+
+struct MissileParams {             // [missile]
+  double mass_kg = 34.5;
+  double diameter_m = 0.278;
+  double velocity_m_s = 151.0;
+  double length_m = 0.0;           // 0: from mass and density (SPEC 1)
+  double density_kg_m3 = 7850.0;
+  NoseShape nose = NoseShape::Flat;
+  double crh = 3.0;                // ogive calibre-radius-head
+  double friction_deg = 20.0;
+};
+
+struct SlabParams {                // [slab]
+  std::array<double, 3> size_m{1.46, 1.46, 0.208};
+  double fixed_border_m = 0.10;
+};
+
+struct PackingParams {             // [packing]
+  double r_min_m = 0.005;
+  double r_max_m = 0.02;
+};
+
+// A rigid plane with prescribed velocity (SPEC 1, 3.7).
+struct WallParams {                // [[walls]]
+  Vec3 point_m = Vec3::Zero();
+  Vec3 normal = Vec3::UnitZ();     // points into the region the DEs occupy
+  Vec3 velocity_m_s = Vec3::Zero();
+  double friction_deg = 0.0;       // frictionless by default (SPEC 3.7)
+};
+
+struct SimulationParams {          // [simulation]
+  std::string type = "free";
+  std::string name;                // default: the scenario file's stem
+  double duration_s = 0.0;         // one of duration_s or steps
+  std::int64_t steps = 0;
+  double damping = 0.0;            // alpha, Cundall local damping
+  double dt_safety = 0.25;         // dt = dt_safety * dt_critical (docs/model.md)
+  Vec3 gravity = Vec3::Zero();     // m/s^2
+  std::int64_t seed = 1;
+  int threads = 0;                 // 0: OpenMP default
+  bool cohesive = false;           // create cohesive links at t = 0
+  std::int64_t series_every = 0;   // steps between series rows (0: about 500 rows)
+  std::int64_t vtk_every = 0;      // steps between VTK snapshots (0: about 20 snapshots; <0 none)
+  double skin_m = 0.0;             // Verlet skin (0: 0.1 * smallest radius)
+};
+
+struct ParticlesParams {           // [particles]
+  std::string file;                // CSV x,y,z,radius,vx,vy,vz,material,fixed; relative to the scenario
+  // Or a built-in FCC block of touching concrete DEs filling [0, size] (used when
+  // file is empty and fcc_radius_m > 0), all moving at fcc_velocity_m_s.
+  std::array<double, 3> fcc_block_m{0.0, 0.0, 0.0};
+  double fcc_radius_m = 0.0;
+  Vec3 fcc_velocity_m_s = Vec3::Zero();
+};
+
+struct LinkDriverParams {          // [link], single-link driver only
+  double r1_m = 0.01;
+  double r2_m = 0.01;
+  double d_init_m = 0.0;           // 0: r1 + r2
+};
+
+struct Params {
+  ConcreteParams concrete;
+  SteelParams steel;
+  MissileParams missile;
+  SlabParams slab;
+  PackingParams packing;
+  SimulationParams simulation;
+  ParticlesParams particles;
+  LinkDriverParams link;
+  std::vector<WallParams> walls;
+};
+
+}  // namespace demcrete

@@ -1,0 +1,33 @@
+// Particle store, structure of arrays (SPEC 1): one array per quantity so the
+// hot loops stream only what they use.
+#pragma once
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace demcrete {
+
+enum class Material : std::uint8_t { Concrete = 0, Steel = 1 };
+
+const char* material_name(Material m);
+
+struct ParticleStore {
+  std::vector<Vec3> position;          // m
+  std::vector<Vec3> velocity;          // m/s   (leapfrog: at t - dt/2 between steps)
+  std::vector<Vec3> angular_velocity;  // rad/s (leapfrog: at t - dt/2 between steps)
+  std::vector<Vec3> force;             // N, sum of interaction forces at t
+  std::vector<Vec3> torque;            // N m
+  std::vector<double> radius;          // m
+  std::vector<double> mass;            // kg
+  std::vector<double> inertia;         // kg m^2 (2/5 m R^2)
+  std::vector<Material> material;
+  std::vector<std::uint8_t> fixed;     // 1: all DOFs prescribed, keeps its velocity
+
+  std::size_t size() const { return position.size(); }
+  void reserve(std::size_t n);
+  // Appends a sphere; mass and inertia follow from the density (SPEC 1).
+  Index add(const Vec3& x, double radius, double density, Material m, bool fixed,
+            const Vec3& v = Vec3::Zero(), const Vec3& w = Vec3::Zero());
+};
+
+}  // namespace demcrete

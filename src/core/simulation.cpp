@@ -1,0 +1,726 @@
+#include "core/simulation.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/parallel.hpp"
+#include "laws/concrete_law.hpp"
+#include "laws/contact_law.hpp"
+#include "laws/steel_law.hpp"
+
+namespace demcrete {
+
+double EnergySnapshot::balance_error() const {
+  const double now = kinetic + elastic + ledger.dissipated();
+  const double work = ledger.boundary_work + ledger.gravity_work;
+  const double scale = std::max({initial_total + std::fabs(work), now, 1e-300});
+  return (now - work - initial_total) / scale;
+}
+
+namespace {
+
+// Small rotation of a history vector with the interaction frame: the normal
+// turned from n_prev to n, and the pair spun about n by twist (rad).
+inline void rotate_with_frame(Vec3& v, const Vec3& n_prev, const Vec3& n, double twist) {
+  const double magnitude = v.norm();
+  if (magnitude == 0.0) return;
+  const Vec3 phi = n_prev.cross(n) + twist * n;
+  v += phi.cross(v);
+  v *= magnitude / v.norm();  // a rotation keeps the length (and the stored energy)
+}
+
+}  // namespace
+
+double Simulation::contact_kn(Index p, Index q) const {
+  // SPEC 3.4: K_n = E * R_avg with the concrete's E; two steel DEs use the steel's.
+  const bool both_steel = particles.material[p] == Material::Steel && particles.material[q] == Material::Steel;
+  const double young = both_steel ? params.steel.young_pa : params.concrete.young_pa;
+  return young * 0.5 * (particles.radius[p] + particles.radius[q]);
+}
+
+void Simulation::initialise() {
+  const std::size_t n = particles.size();
+  tan_friction_ = std::tan(deg_to_rad(params.concrete.friction_deg));
+  if (params.simulation.cohesive) create_cohesive_links();
+  initial_links_ = interactions.size();
+
+  double r_min = 1e300;
+  for (double r : particles.radius) r_min = std::min(r_min, r);
+  skin_ = params.simulation.skin_m > 0.0 ? params.simulation.skin_m : 0.1 * (n > 0 ? r_min : 1.0);
+  rebuild_neighbours();
+  dt_critical = estimate_critical_dt();
+  dt = params.simulation.dt_safety * dt_critical;
+
+  // Leapfrog stores velocities at t - dt/2; the given initial velocities are
+  // taken as those (first-order start, documented in docs/model.md).
+  double kinetic = 0.0;
+  for (std::size_t p = 0; p < n; ++p)
+    kinetic += 0.5 * particles.mass[p] * particles.velocity[p].squaredNorm() +
+               0.5 * particles.inertia[p] * particles.angular_velocity[p].squaredNorm();
+  for (const RigidBody& b : bodies)
+    kinetic += 0.5 * b.mass * b.velocity.squaredNorm() +
+               0.5 * b.angular_velocity.dot((b.orientation * b.inertia_body.asDiagonal() *
+                                             b.orientation.conjugate().toRotationMatrix()) * b.angular_velocity);
+  kinetic_ = kinetic;
+  elastic_ = compute_elastic_energy();
+  initial_energy_ = kinetic + elastic_;
+  initialised_ = true;
+}
+
+void Simulation::create_cohesive_links() {
+  // SPEC 3: every pair with D <= lambda (R_i + R_j) at t = 0 gets a cohesive
+  // link, concrete-concrete and concrete-steel alike (concrete law). Steel-steel
+  // pairs get a rebar link only between consecutive DEs of a bar (SPEC 3.6).
+  interactions.clear();
+  const ParticleStore& P = particles;
+  std::vector<CandidatePair> pairs;
+  find_pairs(P.position, P.radius, params.concrete.interaction_range, 0.0, pairs);
+  std::vector<CandidatePair> rebar = rebar_pairs;
+  if (rebar.empty()) {
+    for (const CandidatePair& c : pairs) {
+      if (P.material[c.first] != Material::Steel || P.material[c.second] != Material::Steel) continue;
+      const double distance = (P.position[c.second] - P.position[c.first]).norm();
+      if (std::fabs(distance - (P.radius[c.first] + P.radius[c.second])) <= 1e-6) rebar.push_back(c);
+    }
+  }
+  std::sort(rebar.begin(), rebar.end(), [](const CandidatePair& a, const CandidatePair& b) {
+    return a.first != b.first ? a.first < b.first : a.second < b.second;
+  });
+  // Merge both sorted lists into the sorted store.
+  std::size_t r = 0;
+  auto less = [](const CandidatePair& a, const CandidatePair& b) {
+    return a.first != b.first ? a.first < b.first : a.second < b.second;
+  };
+  auto push_rebar = [&](const CandidatePair& c) {
+    LinkHistory h;
+    h.d_init = (P.position[c.second] - P.position[c.first]).norm();
+    h.flags = kWasSteel;
+    interactions.push(c.first, c.second, InteractionKind::SteelLink, h);
+  };
+  for (const CandidatePair& c : pairs) {
+    while (r < rebar.size() && less(rebar[r], c)) push_rebar(rebar[r++]);
+    if (r < rebar.size() && !less(c, rebar[r])) {
+      push_rebar(rebar[r++]);
+      continue;
+    }
+    if (P.material[c.first] == Material::Steel && P.material[c.second] == Material::Steel) continue;
+    LinkHistory h;
+    h.d_init = (P.position[c.second] - P.position[c.first]).norm();
+    h.flags = kWasCohesive;
+    interactions.push(c.first, c.second, InteractionKind::ConcreteLink, h);
+  }
+  while (r < rebar.size()) push_rebar(rebar[r++]);
+}
+
+bool Simulation::needs_rebuild() const {
+  // Two DEs approach each other by at most twice the largest displacement.
+  if (2.0 * max_displacement_ > skin_) return true;
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if ((walls[w].point - wall_point_at_build_[w]).norm() + max_displacement_ > skin_) return true;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const double moved = (bodies[b].position - body_position_at_build_[b]).norm() +
+                         body_rotation_since_build_[b] * bodies[b].extent();
+    if (moved + max_displacement_ > skin_) return true;
+  }
+  return false;
+}
+
+void Simulation::rebuild_neighbours() {
+  ScopedPhase timer(timers, Phase::Neighbour);
+  ++rebuild_count;
+  find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_);
+
+  // Merge the sorted candidate pairs with the sorted store: links (intact or
+  // broken) are kept for good; contacts are kept, with their shear history,
+  // while their pair is still a candidate; new candidates start as contacts.
+  InteractionStore merged;
+  const std::size_t expected = pair_buffer_.size() + initial_links_;
+  merged.first.reserve(expected);
+  merged.second.reserve(expected);
+  merged.kind.reserve(expected);
+  merged.history.reserve(expected);
+  merged.shear_force.reserve(expected);
+  merged.moment.reserve(expected);
+  merged.normal_force.reserve(expected);
+  std::size_t a = 0, c = 0;
+  const InteractionStore& old = interactions;
+  auto key_old = [&](std::size_t k) { return (std::uint64_t(old.first[k]) << 32) | old.second[k]; };
+  auto key_new = [&](std::size_t k) {
+    return (std::uint64_t(pair_buffer_[k].first) << 32) | pair_buffer_[k].second;
+  };
+  auto copy_old = [&](std::size_t k) {
+    merged.first.push_back(old.first[k]);
+    merged.second.push_back(old.second[k]);
+    merged.kind.push_back(old.kind[k]);
+    merged.history.push_back(old.history[k]);
+    merged.shear_force.push_back(old.shear_force[k]);
+    merged.moment.push_back(old.moment[k]);
+    merged.normal_force.push_back(old.normal_force[k]);
+  };
+  auto persistent = [&](std::size_t k) {
+    return old.kind[k] != InteractionKind::Contact || (old.history[k].flags & (kWasCohesive | kWasSteel));
+  };
+  while (a < old.size() || c < pair_buffer_.size()) {
+    if (c == pair_buffer_.size() || (a < old.size() && key_old(a) < key_new(c))) {
+      if (persistent(a)) copy_old(a);
+      ++a;
+    } else if (a == old.size() || key_new(c) < key_old(a)) {
+      merged.push(pair_buffer_[c].first, pair_buffer_[c].second, InteractionKind::Contact);
+      ++c;
+    } else {
+      copy_old(a);
+      ++a;
+      ++c;
+    }
+  }
+  interactions.first = std::move(merged.first);
+  interactions.second = std::move(merged.second);
+  interactions.kind = std::move(merged.kind);
+  interactions.history = std::move(merged.history);
+  interactions.shear_force = std::move(merged.shear_force);
+  interactions.moment = std::move(merged.moment);
+  interactions.normal_force = std::move(merged.normal_force);
+  interactions.resize_results();
+  interactions.build_adjacency(particles.size());
+
+  rebuild_body_contacts();
+  position_at_build_ = particles.position;
+  body_position_at_build_.resize(bodies.size());
+  body_rotation_since_build_.assign(bodies.size(), 0.0);
+  for (std::size_t b = 0; b < bodies.size(); ++b) body_position_at_build_[b] = bodies[b].position;
+  wall_point_at_build_.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) wall_point_at_build_[w] = walls[w].point;
+  max_displacement_ = 0.0;
+}
+
+void Simulation::rebuild_body_contacts() {
+  // Candidates: DEs within their radius plus the skin of a wall or body; the
+  // shear history of contacts that persist is carried over.
+  std::vector<BodyContact> next;
+  const std::size_t n = particles.size();
+  const Index n_walls = static_cast<Index>(walls.size());
+  auto carry = [&](Index body, Index p) {
+    BodyContact bc;
+    bc.body = body;
+    bc.particle = p;
+    auto it = std::lower_bound(body_contacts.begin(), body_contacts.end(), bc, [](const BodyContact& x, const BodyContact& y) {
+      return x.body != y.body ? x.body < y.body : x.particle < y.particle;
+    });
+    if (it != body_contacts.end() && it->body == body && it->particle == p) bc.shear = it->shear;
+    next.push_back(bc);
+  };
+  for (Index w = 0; w < n_walls; ++w)
+    for (std::size_t p = 0; p < n; ++p)
+      if (walls[w].distance(particles.position[p]) < particles.radius[p] + skin_) carry(w, static_cast<Index>(p));
+  for (Index b = 0; b < bodies.size(); ++b)
+    for (std::size_t p = 0; p < n; ++p) {
+      Vec3 normal;
+      if (bodies[b].signed_distance(particles.position[p], normal) < particles.radius[p] + skin_)
+        carry(n_walls + b, static_cast<Index>(p));
+    }
+  body_contacts = std::move(next);
+}
+
+void Simulation::step() {
+  assert(initialised_);
+  if (needs_rebuild()) rebuild_neighbours();
+  {
+    ScopedPhase timer(timers, Phase::Forces);
+    compute_interaction_forces();
+    compute_body_contact_forces();
+    gather_forces();
+  }
+  {
+    ScopedPhase timer(timers, Phase::Integration);
+    integrate();
+  }
+  time += dt;
+  ++step_count;
+}
+
+namespace {
+
+// Zero-force distance of a frictional contact. A broken link touches again where
+// it carried no force (SPEC 3.4 measures the overlap geometrically; a pair that
+// was linked with an initial overlap, or that was compacted, would otherwise be
+// pushed apart by K_n * overlap the moment it breaks: docs/model.md).
+inline double contact_distance(const LinkHistory& h, double ri, double rj, double plastic_closure) {
+  const double geometric = ri + rj;
+  if (!(h.flags & (kWasCohesive | kWasSteel))) return geometric;
+  return std::min(geometric, h.d_init - plastic_closure);
+}
+
+}  // namespace
+
+double Simulation::plastic_closure_of(std::size_t k) const {
+  const LinkHistory& h = interactions.history[k];
+  if (!(h.flags & kWasCohesive) || h.max_closure <= 0.0) return 0.0;
+  const double ri = particles.radius[interactions.first[k]], rj = particles.radius[interactions.second[k]];
+  return plastic_closure(concrete_link_constants(ri, rj, h.d_init, params.concrete, tan_friction_), h);
+}
+
+void Simulation::compute_interaction_forces() {
+  InteractionStore& s = interactions;
+  const ParticleStore& P = particles;
+  const double step = dt;
+  const double ks_over_kn = params.concrete.ks_over_kn;
+  const double tan_phi = tan_friction_;
+  const ConcreteParams& concrete = params.concrete;
+  const SteelParams& steel = params.steel;
+  // Per fixed block: friction, plastic and rupture dissipation, and the elastic
+  // energy stored at this step's positions (deterministic sums).
+  std::vector<std::array<double, 4>> partial(block_count(s.size()));
+  for_blocks(s.size(), [&](std::size_t begin, std::size_t end, std::size_t block) {
+    std::array<double, 4> dissipated{};  // friction, plastic, rupture, stored
+    for (std::size_t k = begin; k < end; ++k) {
+      const Index i = s.first[k], j = s.second[k];
+      const Vec3 d = P.position[j] - P.position[i];
+      const double distance = d.norm();
+      const Vec3 normal = d / distance;
+      const double ri = P.radius[i], rj = P.radius[j];
+      LinkHistory& h = s.history[k];
+      InteractionKind kind = s.kind[k];
+      double touch = 0.0;
+      if (kind == InteractionKind::Contact) {
+        touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0);
+        if (distance >= touch) {
+          // Separated: the Coulomb limit has dropped to zero, so whatever the shear
+          // spring still held slips away (friction); the history starts afresh.
+          if (s.shear_force[k].squaredNorm() > 0.0 && ks_over_kn > 0.0)
+            dissipated[0] += 0.5 * s.shear_force[k].squaredNorm() / (ks_over_kn * contact_kn(i, j));
+          s.shear_force[k].setZero();
+          s.moment[k].setZero();
+          s.normal_force[k] = 0.0;
+          s.force_on_second[k].setZero();
+          s.torque_on_first[k].setZero();
+          s.torque_on_second[k].setZero();
+          continue;
+        }
+      }
+      // Positions one step back (leapfrog: x(t - dt) = x(t) - v(t - dt/2) dt) give the
+      // previous normal and distance: history vectors turn with the frame.
+      const Vec3 d_prev = d - (P.velocity[j] - P.velocity[i]) * step;
+      const double distance_prev = d_prev.norm();
+      const Vec3 normal_prev = d_prev / distance_prev;
+      const double twist = 0.5 * (P.angular_velocity[i] + P.angular_velocity[j]).dot(normal) * step;
+      Vec3& shear = s.shear_force[k];
+      Vec3& moment = s.moment[k];
+      rotate_with_frame(shear, normal_prev, normal, twist);
+      shear -= shear.dot(normal) * normal;
+      // Contact point: the middle of the overlap (or of the gap, for a link).
+      const Vec3 arm_i = normal * (0.5 * (distance + ri - rj));
+      const Vec3 arm_j = -normal * (0.5 * (distance - ri + rj));
+      const Vec3 v_rel = (P.velocity[j] + P.angular_velocity[j].cross(arm_j)) -
+                         (P.velocity[i] + P.angular_velocity[i].cross(arm_i));
+      const Vec3 tangential_increment = (v_rel - v_rel.dot(normal) * normal) * step;
+      double normal_force = 0.0;
+
+      if (kind == InteractionKind::ConcreteLink || kind == InteractionKind::SteelLink) {
+        rotate_with_frame(moment, normal_prev, normal, twist);
+        const Vec3 rotation_increment = (P.angular_velocity[j] - P.angular_velocity[i]) * step;
+        const double opening = distance - h.d_init, opening_prev = distance_prev - h.d_init;
+        const double force_prev = s.normal_force[k];
+        const LinkHistory before = h;
+        double kn, ks, kr, stored_before, stored_after;
+        bool broke;
+        ShearMomentOutcome sm;
+        if (kind == InteractionKind::ConcreteLink) {
+          const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, concrete, tan_phi);
+          kn = c.normal_stiffness;
+          ks = c.shear_stiffness;
+          kr = c.rolling_stiffness;
+          stored_before = concrete_stored_energy(c, before, opening_prev);
+          normal_force = concrete_normal_force(c, h, opening);
+          broke = h.state == LinkState::Broken;
+          if (!broke) {
+            sm = concrete_shear_moment(c, normal_force, shear, moment, tangential_increment, rotation_increment);
+            if (sm.cohesion_lost) {
+              h.state = LinkState::Broken;  // SPEC 3.2 choice: sliding ends the cohesion
+              broke = true;
+            }
+          }
+          stored_after = broke ? 0.0 : concrete_stored_energy(c, h, opening);
+        } else {
+          const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, steel);
+          kn = c.normal_stiffness;
+          ks = c.shear_stiffness;
+          kr = c.rolling_stiffness;
+          stored_before = steel_stored_energy(c, before, opening_prev);
+          normal_force = steel_normal_force(c, h, opening);
+          broke = h.state == LinkState::Broken;
+          if (!broke) sm = steel_shear_moment(c, shear, moment, tangential_increment, rotation_increment);
+          stored_after = broke ? 0.0 : steel_stored_energy(c, h, opening);
+        }
+        // Normal spring: work done on it (trapezoid, exact on each linear branch)
+        // minus the change of its recoverable energy is what plasticity took.
+        const double normal_work = 0.5 * (force_prev + normal_force) * (opening - opening_prev);
+        const double normal_dissipated = normal_work - (stored_after - stored_before);
+        if (!broke) {
+          dissipated[0] += sm.sliding_dissipated;
+          dissipated[1] += normal_dissipated + sm.moment_dissipated;
+          dissipated[3] += stored_after + 0.5 * shear.squaredNorm() / ks + (kr > 0.0 ? 0.5 * moment.squaredNorm() / kr : 0.0);
+        } else {
+          // Rupture: the energy the link held is released, and the pair becomes a
+          // frictional contact (SPEC 3.1, 3.2, 3.4) from this step on.
+          dissipated[2] += normal_dissipated;
+          s.kind[k] = kind = InteractionKind::Contact;
+          if (kr > 0.0) dissipated[2] += 0.5 * moment.squaredNorm() / kr;
+          moment.setZero();
+          touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
+          normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
+          const double limit = friction_limit(normal_force, tan_phi);
+          const double shear_energy = 0.5 * shear.squaredNorm() / ks;
+          if (shear.norm() > limit) shear *= limit / shear.norm();
+          dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() / ks;
+          const double overlap = touch - distance;
+          if (overlap > 0.0) dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() / ks;
+        }
+      } else {
+        const double kn = contact_kn(i, j), ks = ks_over_kn * kn;
+        const double overlap = touch - distance;
+        const ContactOutcome out = frictional_contact(overlap, shear, tangential_increment, kn, ks, tan_phi);
+        normal_force = out.normal_force;
+        dissipated[0] += out.dissipated;
+        dissipated[3] += 0.5 * kn * overlap * overlap + (ks > 0.0 ? 0.5 * shear.squaredNorm() / ks : 0.0);
+      }
+      s.normal_force[k] = normal_force;
+      const Vec3 f = -normal_force * normal + shear;  // on j
+      s.force_on_second[k] = f;
+      s.torque_on_first[k] = arm_i.cross(-f) - moment;
+      s.torque_on_second[k] = arm_j.cross(f) + moment;
+    }
+    partial[block] = dissipated;
+  });
+  elastic_ = 0.0;
+  for (const auto& p : partial) {
+    energy.friction += p[0];
+    energy.plastic += p[1];
+    energy.rupture += p[2];
+    elastic_ += p[3];
+  }
+}
+
+void Simulation::compute_body_contact_forces() {
+  const ParticleStore& P = particles;
+  const std::size_t n_walls = walls.size();
+  const double ks_over_kn = params.concrete.ks_over_kn;
+  const double step = dt;
+  const long n = static_cast<long>(body_contacts.size());
+#pragma omp parallel for schedule(static)
+  for (long c = 0; c < n; ++c) {
+    BodyContact& bc = body_contacts[c];
+    const Index p = bc.particle;
+    const double radius = P.radius[p];
+    double distance;
+    Vec3 normal;  // from the body to the DE
+    Vec3 body_velocity_at_point;
+    double tan_friction;
+    Vec3 contact_point;
+    if (bc.body < n_walls) {
+      const Wall& w = walls[bc.body];
+      distance = w.distance(P.position[p]);
+      normal = w.normal;
+      contact_point = P.position[p] - normal * distance;
+      body_velocity_at_point = w.velocity;
+      tan_friction = w.tan_friction;
+    } else {
+      const RigidBody& b = bodies[bc.body - n_walls];
+      distance = b.signed_distance(P.position[p], normal);
+      contact_point = P.position[p] - normal * distance;
+      body_velocity_at_point = b.velocity + b.angular_velocity.cross(contact_point - b.position);
+      tan_friction = b.tan_friction;
+    }
+    const double overlap = radius - distance;
+    bc.overlap = overlap;
+    bc.dissipated = 0.0;
+    // SPEC 3.7: K_n = E * R of the DE, E of concrete.
+    const double kn = params.concrete.young_pa * radius;
+    if (overlap <= 0.0) {
+      // Separated: the shear spring slips away (friction, as for DE contacts).
+      if (ks_over_kn > 0.0) bc.dissipated = 0.5 * bc.shear.squaredNorm() / (ks_over_kn * kn);
+      bc.shear.setZero();
+      bc.normal_force = 0.0;
+      bc.force_on_particle.setZero();
+      bc.torque_on_particle.setZero();
+      continue;
+    }
+    // The normal may turn (missile edges): keep the shear in the tangent plane, same length.
+    const double magnitude = bc.shear.norm();
+    bc.shear -= bc.shear.dot(normal) * normal;
+    const double projected = bc.shear.norm();
+    if (projected > 0.0) bc.shear *= magnitude / projected;
+    const Vec3 arm = -normal * (radius - 0.5 * overlap);
+    const Vec3 v_rel = (P.velocity[p] + P.angular_velocity[p].cross(arm)) - body_velocity_at_point;
+    const Vec3 tangential_increment = (v_rel - v_rel.dot(normal) * normal) * step;
+    const ContactOutcome out = frictional_contact(overlap, bc.shear, tangential_increment, kn, ks_over_kn * kn, tan_friction);
+    bc.normal_force = out.normal_force;
+    bc.dissipated = out.dissipated;
+    bc.contact_point = contact_point;
+    bc.force_on_particle = -out.normal_force * normal + bc.shear;
+    bc.torque_on_particle = arm.cross(bc.force_on_particle);
+  }
+}
+
+void Simulation::gather_forces() {
+  const InteractionStore& s = interactions;
+  ParticleStore& P = particles;
+  const long n = static_cast<long>(P.size());
+#pragma omp parallel for schedule(static)
+  for (long p = 0; p < n; ++p) {
+    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    for (Index e = s.adjacency_offset[p]; e < s.adjacency_offset[p + 1]; ++e) {
+      const Index entry = s.adjacency[e];
+      const Index k = entry >> 1;
+      if (entry & 1u) {
+        force += s.force_on_second[k];
+        torque += s.torque_on_second[k];
+      } else {
+        force -= s.force_on_second[k];
+        torque += s.torque_on_first[k];
+      }
+    }
+    P.force[p] = force;
+    P.torque[p] = torque;
+  }
+  // Wall and body contacts: few, added in list order (deterministic).
+  for (Wall& w : walls) w.force.setZero();
+  for (RigidBody& b : bodies) {
+    b.force.setZero();
+    b.torque.setZero();
+  }
+  const std::size_t n_walls = walls.size();
+  double friction = 0.0;
+  for (const BodyContact& bc : body_contacts) {
+    friction += bc.dissipated;
+    if (bc.overlap <= 0.0) continue;
+    P.force[bc.particle] += bc.force_on_particle;
+    P.torque[bc.particle] += bc.torque_on_particle;
+    const double kn = params.concrete.young_pa * P.radius[bc.particle], ks = params.concrete.ks_over_kn * kn;
+    elastic_ += 0.5 * kn * bc.overlap * bc.overlap + (ks > 0.0 ? 0.5 * bc.shear.squaredNorm() / ks : 0.0);
+    if (bc.body < n_walls) {
+      walls[bc.body].force -= bc.force_on_particle;
+    } else {
+      RigidBody& b = bodies[bc.body - n_walls];
+      b.force -= bc.force_on_particle;
+      b.torque -= (bc.contact_point - b.position).cross(bc.force_on_particle);
+    }
+  }
+  energy.friction += friction;
+}
+
+void Simulation::integrate() {
+  ParticleStore& P = particles;
+  const double step = dt;
+  const double alpha = params.simulation.damping;
+  const Vec3 gravity = params.simulation.gravity;
+  // Per block: kinetic energy, damping dissipation, gravity work, boundary work;
+  // and the largest squared displacement since the last neighbour build.
+  struct Partial {
+    std::array<double, 4> acc{};
+    double max_displacement2 = 0.0;
+  };
+  std::vector<Partial> partial(block_count(P.size()));
+  for_blocks(P.size(), [&](std::size_t begin, std::size_t end, std::size_t block) {
+  Partial& part = partial[block];
+  auto& acc = part.acc;
+  for (std::size_t p = begin; p < end; ++p) {
+    const double m = P.mass[p], inertia = P.inertia[p];
+    if (P.fixed[p]) {
+      // Prescribed motion: the work the boundary does on the system is minus the
+      // power of the forces the system exerts on it.
+      acc[3] -= (P.force[p].dot(P.velocity[p]) + P.torque[p].dot(P.angular_velocity[p])) * step;
+      acc[0] += 0.5 * m * P.velocity[p].squaredNorm() + 0.5 * inertia * P.angular_velocity[p].squaredNorm();
+      P.position[p] += P.velocity[p] * step;
+    } else {
+      const Vec3 force = P.force[p] + m * gravity;
+      const Vec3 v_old = P.velocity[p], w_old = P.angular_velocity[p];
+      // Cundall local damping, per DOF, against the sign of the mid-step velocity estimate (SPEC 2).
+      Vec3 damping_force = Vec3::Zero(), damping_torque = Vec3::Zero();
+      if (alpha > 0.0) {
+        for (int a = 0; a < 3; ++a) {
+          const double v_est = v_old[a] + 0.5 * step * force[a] / m;
+          const double w_est = w_old[a] + 0.5 * step * P.torque[p][a] / inertia;
+          damping_force[a] = -alpha * std::fabs(force[a]) * (v_est > 0.0 ? 1.0 : v_est < 0.0 ? -1.0 : 0.0);
+          damping_torque[a] = -alpha * std::fabs(P.torque[p][a]) * (w_est > 0.0 ? 1.0 : w_est < 0.0 ? -1.0 : 0.0);
+        }
+      }
+      const Vec3 v_new = v_old + (force + damping_force) * (step / m);
+      const Vec3 w_new = w_old + (P.torque[p] + damping_torque) * (step / inertia);
+      const Vec3 v_mid = 0.5 * (v_old + v_new), w_mid = 0.5 * (w_old + w_new);
+      // Leapfrog: (1/2) m v(t - dt/2) . v(t + dt/2) is the kinetic energy at t
+      // that the scheme conserves with the potential energy.
+      acc[0] += 0.5 * m * v_old.dot(v_new) + 0.5 * inertia * w_old.dot(w_new);
+      acc[1] -= (damping_force.dot(v_mid) + damping_torque.dot(w_mid)) * step;
+      acc[2] += m * gravity.dot(v_mid) * step;
+      P.velocity[p] = v_new;
+      P.angular_velocity[p] = w_new;
+      P.position[p] += v_new * step;
+    }
+    part.max_displacement2 = std::max(part.max_displacement2, (P.position[p] - position_at_build_[p]).squaredNorm());
+  }
+  });
+  std::array<double, 4> sums{};
+  double max_displacement2 = 0.0;
+  for (const Partial& part : partial) {
+    for (int a = 0; a < 4; ++a) sums[a] += part.acc[a];
+    max_displacement2 = std::max(max_displacement2, part.max_displacement2);
+  }
+  double kinetic = sums[0];
+  energy.damping += sums[1];
+  energy.gravity_work += sums[2];
+  energy.boundary_work += sums[3];
+  max_displacement_ = std::sqrt(max_displacement2);
+
+  for (Wall& w : walls) {
+    // w.force is what the DEs exert on the wall: the wall does minus its power.
+    energy.boundary_work -= w.force.dot(w.velocity) * step;
+    w.point += w.velocity * step;
+  }
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    RigidBody& body = bodies[b];
+    const Mat3 rotation = body.orientation.toRotationMatrix();
+    const Mat3 inertia = rotation * body.inertia_body.asDiagonal() * rotation.transpose();
+    if (body.fixed) {
+      energy.boundary_work -= (body.force.dot(body.velocity) + body.torque.dot(body.angular_velocity)) * step;
+      kinetic += 0.5 * body.mass * body.velocity.squaredNorm() + 0.5 * body.angular_velocity.dot(inertia * body.angular_velocity);
+    } else {
+      const Vec3 v_old = body.velocity, w_old = body.angular_velocity;
+      const Vec3 force = body.force + body.mass * gravity;
+      const Vec3 v_new = v_old + force * (step / body.mass);
+      const Vec3 w_new = w_old + inertia.inverse() * (body.torque - w_old.cross(inertia * w_old)) * step;
+      kinetic += 0.5 * body.mass * v_old.dot(v_new) + 0.5 * w_old.dot(inertia * w_new);
+      energy.gravity_work += body.mass * gravity.dot(0.5 * (v_old + v_new)) * step;
+      body.velocity = v_new;
+      body.angular_velocity = w_new;
+    }
+    body.position += body.velocity * step;
+    const double angle = body.angular_velocity.norm() * step;
+    if (angle > 0.0) {
+      body.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(angle, body.angular_velocity / body.angular_velocity.norm())) *
+                         body.orientation;
+      body.orientation.normalize();
+    }
+    body_rotation_since_build_[b] += angle;
+  }
+  kinetic_ = kinetic;
+}
+
+double Simulation::compute_elastic_energy() const {
+  // Contacts: (1/2) K_n g^2 + (1/2) |F_s|^2 / K_s, at the current positions.
+  const InteractionStore& s = interactions;
+  const ParticleStore& P = particles;
+  const double ks_over_kn = params.concrete.ks_over_kn;
+  // Links: the law's recoverable energy plus the shear and rolling springs.
+  const auto sums = deterministic_sums<1>(s.size(), [&](std::size_t k, auto& acc) {
+    const Index i = s.first[k], j = s.second[k];
+    const double ri = P.radius[i], rj = P.radius[j];
+    const double distance = (P.position[j] - P.position[i]).norm();
+    const LinkHistory& h = s.history[k];
+    switch (s.kind[k]) {
+      case InteractionKind::Contact: {
+        const double overlap = contact_distance(h, ri, rj, plastic_closure_of(k)) - distance;
+        if (overlap <= 0.0) return;
+        const double kn = contact_kn(i, j);
+        const double ks = ks_over_kn * kn;
+        acc[0] += 0.5 * kn * overlap * overlap + (ks > 0.0 ? 0.5 * s.shear_force[k].squaredNorm() / ks : 0.0);
+        return;
+      }
+      case InteractionKind::ConcreteLink: {
+        const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, params.concrete, tan_friction_);
+        acc[0] += concrete_stored_energy(c, h, distance - h.d_init) +
+                  shear_moment_stored_energy(s.shear_force[k], s.moment[k], c.shear_stiffness, c.rolling_stiffness);
+        return;
+      }
+      case InteractionKind::SteelLink: {
+        const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, params.steel);
+        acc[0] += steel_stored_energy(c, h, distance - h.d_init) +
+                  shear_moment_stored_energy(s.shear_force[k], s.moment[k], c.shear_stiffness, c.rolling_stiffness);
+        return;
+      }
+    }
+  });
+  double total = sums[0];
+  const std::size_t n_walls = walls.size();
+  for (const BodyContact& bc : body_contacts) {
+    const Index p = bc.particle;
+    double distance;
+    Vec3 normal;
+    if (bc.body < n_walls)
+      distance = walls[bc.body].distance(P.position[p]);
+    else
+      distance = bodies[bc.body - n_walls].signed_distance(P.position[p], normal);
+    const double overlap = P.radius[p] - distance;
+    if (overlap <= 0.0) continue;
+    const double kn = params.concrete.young_pa * P.radius[p], ks = ks_over_kn * kn;
+    total += 0.5 * kn * overlap * overlap + (ks > 0.0 ? 0.5 * bc.shear.squaredNorm() / ks : 0.0);
+  }
+  return total;
+}
+
+EnergySnapshot Simulation::energy_snapshot() const {
+  EnergySnapshot e;
+  e.kinetic = kinetic_;
+  e.elastic = elastic_;
+  e.initial_total = initial_energy_;
+  e.ledger = energy;
+  return e;
+}
+
+double Simulation::estimate_critical_dt() const {
+  // Gershgorin bound on the largest eigenvalue of M^-1/2 K M^-1/2 (translation
+  // and rotation), with every link at its stiffest state (SPEC 2), every current
+  // neighbour pair as a contact, and at least one contact per DE with a DE of its
+  // own size. Leapfrog is stable for dt < 2 / sqrt(lambda_max).
+  const ParticleStore& P = particles;
+  const std::size_t n = P.size();
+  if (n == 0) return 1.0;
+  const double ks_over_kn = params.concrete.ks_over_kn;
+  const double stiffest = params.concrete.law == ConcreteLaw::Hardening ? std::max(1.0, 1.0 / params.concrete.zeta2) : 1.0;
+  std::vector<double> lambda_translation(n, 0.0), lambda_rotation(n, 0.0);
+  auto add_pair = [&](Index i, Index j, double kn, double ks, double kr) {
+    const double mi = P.mass[i], mj = P.mass[j], Ii = P.inertia[i], Ij = P.inertia[j];
+    const double ri = P.radius[i], rj = P.radius[j];
+    const double k = std::max(kn, ks);
+    lambda_translation[i] += k / mi + k / std::sqrt(mi * mj) + ks * ri / std::sqrt(mi * Ii) + ks * rj / std::sqrt(mi * Ij);
+    lambda_translation[j] += k / mj + k / std::sqrt(mi * mj) + ks * rj / std::sqrt(mj * Ij) + ks * ri / std::sqrt(mj * Ii);
+    lambda_rotation[i] += (ks * ri * ri + kr) / Ii + (ks * ri * rj + kr) / std::sqrt(Ii * Ij) + ks * ri / std::sqrt(Ii * mi) + ks * ri / std::sqrt(Ii * mj);
+    lambda_rotation[j] += (ks * rj * rj + kr) / Ij + (ks * ri * rj + kr) / std::sqrt(Ii * Ij) + ks * rj / std::sqrt(Ij * mj) + ks * rj / std::sqrt(Ij * mi);
+  };
+  for (std::size_t k = 0; k < interactions.size(); ++k) {
+    const Index i = interactions.first[k], j = interactions.second[k];
+    const double d_init = interactions.history[k].d_init;
+    switch (interactions.kind[k]) {
+      case InteractionKind::Contact:
+        add_pair(i, j, contact_kn(i, j), ks_over_kn * contact_kn(i, j), 0.0);
+        break;
+      case InteractionKind::ConcreteLink: {
+        const ConcreteLinkConstants c = concrete_link_constants(P.radius[i], P.radius[j], d_init, params.concrete, tan_friction_);
+        add_pair(i, j, stiffest * c.normal_stiffness, c.shear_stiffness, c.rolling_stiffness);
+        break;
+      }
+      case InteractionKind::SteelLink: {
+        const SteelLinkConstants c = steel_link_constants(P.radius[i], P.radius[j], d_init, params.steel);
+        add_pair(i, j, c.normal_stiffness, c.shear_stiffness, c.rolling_stiffness);
+        break;
+      }
+    }
+  }
+  double lambda_max = 0.0;
+  for (std::size_t p = 0; p < n; ++p) {
+    const double kn = params.concrete.young_pa * P.radius[p];
+    const double ks = ks_over_kn * kn;
+    const double m = P.mass[p], I = P.inertia[p], r = P.radius[p];
+    // One contact with a DE of the same size (for DEs with no neighbour yet), and
+    // the wall and body contacts (K_n = E R, immovable partner).
+    const double own_t = 2.0 * std::max(kn, ks) / m + 2.0 * ks * r / std::sqrt(m * I);
+    const double own_r = 2.0 * ks * r * r / I + 2.0 * ks * r / std::sqrt(I * m);
+    const double wall_t = std::max(kn, ks) / m + ks * r / std::sqrt(m * I);
+    const double wall_r = ks * r * r / I + ks * r / std::sqrt(I * m);
+    lambda_max = std::max({lambda_max, lambda_translation[p] + wall_t, lambda_rotation[p] + wall_r, own_t, own_r});
+  }
+  return 2.0 / std::sqrt(lambda_max);
+}
+
+}  // namespace demcrete

@@ -1,0 +1,108 @@
+// The simulation state and the time step (SPEC 2): particles, interactions,
+// walls and rigid bodies, advanced by a leapfrog scheme with Cundall damping.
+// Scenarios build a Simulation, call initialise(), then step() and read results.
+#pragma once
+#include <vector>
+
+#include "core/bodies.hpp"
+#include "core/interactions.hpp"
+#include "core/params.hpp"
+#include "core/particles.hpp"
+#include "core/timers.hpp"
+#include "contact/neighbour_search.hpp"
+
+namespace demcrete {
+
+// Cumulative energy terms since t = 0 (J), SPEC 6. Dissipations are >= 0;
+// works are the energy put into the system by kinematic DEs, walls, gravity.
+struct EnergyLedger {
+  double damping = 0.0;        // Cundall local damping
+  double friction = 0.0;       // Coulomb sliding (contacts, walls, missile, sliding links)
+  double plastic = 0.0;        // link plasticity: hardening, moment, softening
+  double rupture = 0.0;        // energy stored in links at the moment they break
+  double boundary_work = 0.0;  // by fixed DEs with a velocity and by walls
+  double gravity_work = 0.0;
+  double dissipated() const { return damping + friction + plastic + rupture; }
+};
+
+// Energies at one instant (J).
+struct EnergySnapshot {
+  double kinetic = 0.0;        // DEs and rigid bodies, translation + rotation
+  double elastic = 0.0;        // stored in links, contacts, wall and body contacts
+  double initial_total = 0.0;  // kinetic + elastic at t = 0
+  EnergyLedger ledger;
+  // (E(t) + dissipated - work - E(0)) / scale, scale = max(E(0) + |work|, E(t) + dissipated).
+  double balance_error() const;
+};
+
+class Simulation {
+ public:
+  Params params;
+  ParticleStore particles;
+  InteractionStore interactions;
+  std::vector<Wall> walls;
+  std::vector<RigidBody> bodies;
+  std::vector<BodyContact> body_contacts;  // sorted by (body, particle)
+
+  double dt = 0.0;           // s, used time step
+  double dt_critical = 0.0;  // s, stability estimate (SPEC 2)
+  double time = 0.0;         // s
+  std::int64_t step_count = 0;
+  std::int64_t rebuild_count = 0;
+  EnergyLedger energy;
+  PhaseTimers timers;
+
+  // Creates cohesive links (if params.simulation.cohesive) and the first
+  // neighbour list, estimates dt and records the initial energy.
+  void initialise();
+  // One time step: neighbours (when the skin is used up), interaction forces,
+  // wall and body contacts, gather per DE, integrate, move walls and bodies.
+  void step();
+
+  // Energies of the last completed step n: kinetic (1/2) m v(n-1/2).v(n+1/2),
+  // elastic at the positions x(n) its forces were computed from.
+  double kinetic_energy() const { return kinetic_; }
+  double elastic_energy() const { return elastic_; }
+  EnergySnapshot energy_snapshot() const;
+  // Elastic energy at the current positions, from scratch (used at t = 0).
+  double compute_elastic_energy() const;
+  // Number of cohesive links created at t = 0 (concrete and rebar).
+  std::size_t initial_link_count() const { return initial_links_; }
+
+  // Rebar links to create at t = 0 (pairs of DE indices, first < second), set by
+  // the slab builder. When empty, steel DEs whose centres are within 1e-6 of
+  // touching (R_i + R_j) get a rebar link (CSV import has no bar numbers).
+  std::vector<CandidatePair> rebar_pairs;
+
+ private:
+  void rebuild_neighbours();
+  void rebuild_body_contacts();
+  bool needs_rebuild() const;
+  void compute_interaction_forces();
+  void compute_body_contact_forces();
+  void gather_forces();
+  void integrate();
+  void create_cohesive_links();
+  double estimate_critical_dt() const;
+
+  // Stiffness of a frictional contact between DEs p and q (SPEC 3.4).
+  double contact_kn(Index p, Index q) const;
+  // delta_p of interaction k (0 unless it is or was a hardened concrete link).
+  double plastic_closure_of(std::size_t k) const;
+
+  double skin_ = 0.0;
+  double tan_friction_ = 0.0;  // tan(phi) of concrete
+  std::vector<Vec3> position_at_build_;
+  std::vector<Vec3> body_position_at_build_;
+  std::vector<double> body_rotation_since_build_;  // rad, bound on the rotation angle
+  std::vector<Vec3> wall_point_at_build_;
+  double max_displacement_ = 0.0;  // m, largest DE displacement since the last build
+  double kinetic_ = 0.0;
+  double elastic_ = 0.0;
+  double initial_energy_ = 0.0;
+  std::size_t initial_links_ = 0;
+  std::vector<CandidatePair> pair_buffer_;
+  bool initialised_ = false;
+};
+
+}  // namespace demcrete

@@ -1,0 +1,23 @@
+#include "laws/concrete_law.hpp"
+
+namespace demcrete {
+
+double concrete_stored_energy(const ConcreteLinkConstants& c, const LinkHistory& h, double opening) {
+  if (h.state == LinkState::Broken) return 0.0;
+  // Re-evaluating on a copy of an already updated history returns the same
+  // force and leaves the maxima alone: the law depends only on (u, history).
+  LinkHistory probe = h;
+  const double force = concrete_normal_force(c, probe, opening);
+  const double opening_from_origin = opening + plastic_closure(c, probe);
+  return 0.5 * force * opening_from_origin;  // F and w have the same sign on every branch
+}
+
+double shear_moment_stored_energy(const Vec3& shear, const Vec3& moment, double shear_stiffness,
+                                  double rolling_stiffness) {
+  double energy = 0.0;
+  if (shear_stiffness > 0.0) energy += 0.5 * shear.squaredNorm() / shear_stiffness;
+  if (rolling_stiffness > 0.0) energy += 0.5 * moment.squaredNorm() / rolling_stiffness;
+  return energy;
+}
+
+}  // namespace demcrete

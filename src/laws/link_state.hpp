@@ -1,0 +1,49 @@
+// State carried by every interaction between two DEs (SPEC 3): the kind of
+// interaction, the link state used by every statistic, and the history of the
+// normal law. Kept small and trivially copyable: it is streamed every step and
+// written verbatim to checkpoints.
+#pragma once
+#include <cstdint>
+
+namespace demcrete {
+
+// What law an interaction follows.
+enum class InteractionKind : std::uint8_t {
+  Contact = 0,       // compression-only frictional contact (SPEC 3.4); also broken links
+  ConcreteLink = 1,  // cohesive concrete-concrete or concrete-steel link (SPEC 3.1-3.3)
+  SteelLink = 2,     // consecutive DEs of one rebar bar (SPEC 3.6)
+};
+
+// Link states of SPEC 3.1 ("elastic" covers AB and AE).
+enum class LinkState : std::uint8_t {
+  Elastic = 0,
+  Hardening1 = 1,
+  Hardening2 = 2,
+  Unloading = 3,
+  Softening = 4,
+  Broken = 5,
+  Plastic = 6,  // steel link past F_y (SPEC 3.6)
+};
+
+const char* link_state_name(LinkState s);
+
+// Bits of LinkHistory::flags.
+enum LinkFlag : std::uint8_t {
+  kEverHardened = 1u << 0,  // the link has been on BC or CD at least once
+  kEverSoftened = 1u << 1,  // the link has been past w_t at least once
+  kWasCohesive = 1u << 2,   // created as a cohesive concrete link at t = 0
+  kWasSteel = 1u << 3,      // created as a rebar link at t = 0
+};
+
+// History of the normal law of one link. For frictional contacts only
+// `state`/`flags` matter (a broken link keeps state Broken and its flags).
+struct LinkHistory {
+  double d_init = 0.0;        // m, centre distance at creation (SPEC 3)
+  double max_closure = 0.0;   // m, concrete: delta_max, the largest closure reached past delta_1 (0: never)
+                              //    steel: plastic elongation u_p (signed, m)
+  double max_opening = 0.0;   // m, concrete: largest opening w reached past w_t (0: never)
+  LinkState state = LinkState::Elastic;
+  std::uint8_t flags = 0;
+};
+
+}  // namespace demcrete

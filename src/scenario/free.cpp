@@ -1,0 +1,87 @@
+// The generic scenario (SPEC 7): imported DEs, walls with prescribed velocity,
+// gravity, with or without cohesive links. Tests and benchmarks build on it.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/core.h>
+
+#include "build/lattice.hpp"
+#include "core/error.hpp"
+#include "io/particles_csv.hpp"
+#include "scenario/scenarios.hpp"
+
+namespace demcrete {
+
+void write_final_csv(const std::string& path, const Simulation& sim) {
+  const ParticleStore& P = sim.particles;
+  write_particles_csv(path, P.position, P.radius, P.velocity, P.material, P.fixed);
+}
+
+namespace {
+
+class FreeRun : public PreparedRun {
+ public:
+  explicit FreeRun(const Scenario& scenario) : scenario_(scenario) {
+    const Params& p = scenario.params;
+    sim_.params = p;
+    std::vector<ParticleRecord> records;
+    if (!p.particles.file.empty()) {
+      records = read_particles_csv(p.particles.file);
+    } else {
+      for (const Vec3& x : fcc_block(p.particles.fcc_block_m, p.particles.fcc_radius_m))
+        records.push_back({x, p.particles.fcc_radius_m, p.particles.fcc_velocity_m_s, Material::Concrete, false});
+      if (records.empty())
+        throw InputError(scenario.file, 0, "particles.fcc_block_m is smaller than one DE of radius particles.fcc_radius_m");
+    }
+    sim_.particles.reserve(records.size());
+    for (const ParticleRecord& r : records) {
+      const double density = r.material == Material::Steel ? p.steel.density_kg_m3 : p.concrete.density_kg_m3;
+      sim_.particles.add(r.position, r.radius, density, r.material, r.fixed, r.velocity);
+    }
+    for (const WallParams& w : p.walls) {
+      Wall wall;
+      wall.point = w.point_m;
+      wall.normal = w.normal.normalized();
+      wall.velocity = w.velocity_m_s;
+      wall.tan_friction = std::tan(deg_to_rad(w.friction_deg));
+      sim_.walls.push_back(wall);
+    }
+    if (p.simulation.steps <= 0 && p.simulation.duration_s <= 0.0)
+      throw InputError(scenario.file, 0, "simulation.steps or simulation.duration_s is required (> 0) for type \"free\"");
+  }
+
+  nlohmann::json run(const RunSettings& settings) override {
+    sim_.initialise();
+    const SimulationParams& sp = sim_.params.simulation;
+    LoopControl control;
+    control.steps = steps_for(sp, sim_.dt);
+    control.series_every = sp.series_every > 0 ? sp.series_every : std::max<std::int64_t>(1, control.steps / 500);
+    control.vtk_every = sp.vtk_every > 0 ? sp.vtk_every : sp.vtk_every < 0 ? 0 : std::max<std::int64_t>(1, control.steps / 20);
+    control.columns = standard_series_columns();
+    for (std::size_t w = 0; w < sim_.walls.size(); ++w)
+      for (int a = 0; a < 3; ++a)
+        control.columns.push_back({fmt::format("wall{}_force_{}_n", w, "xyz"[a]),
+                                   [w, a](const Simulation& s) { return s.walls[w].force[a]; }});
+    const LoopResult loop = run_loop(sim_, control, settings);
+    write_final_csv((std::filesystem::path(settings.out_dir) / "final.csv").string(), sim_);
+    nlohmann::json summary = standard_summary(sim_, loop, sim_.params.simulation.name, "free");
+    if (!settings.quiet) std::fputs(performance_report(sim_, loop).c_str(), stdout);
+    return summary;
+  }
+
+ private:
+  Scenario scenario_;
+  Simulation sim_;
+};
+
+}  // namespace
+
+std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario) { return std::make_unique<FreeRun>(scenario); }
+
+std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario) {
+  const std::string& type = scenario.params.simulation.type;
+  if (type == "free") return prepare_free(scenario);
+  throw InputError(scenario.file, 0, "simulation.type \"" + type + "\" is not available yet; available: \"free\"");
+}
+
+}  // namespace demcrete

@@ -1,0 +1,173 @@
+#include "scenario/run_loop.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/core.h>
+#include <fstream>
+#include <stdexcept>
+
+#include "io/vtk.hpp"
+
+namespace demcrete {
+
+std::vector<SeriesColumn> standard_series_columns() {
+  return {
+      {"t_s", [](const Simulation& s) { return s.time; }},
+      {"step", [](const Simulation& s) { return static_cast<double>(s.step_count); }},
+      {"kinetic_energy_j", [](const Simulation& s) { return s.kinetic_energy(); }},
+      {"elastic_energy_j", [](const Simulation& s) { return s.elastic_energy(); }},
+      {"damping_dissipation_j", [](const Simulation& s) { return s.energy.damping; }},
+      {"friction_dissipation_j", [](const Simulation& s) { return s.energy.friction; }},
+      {"plastic_dissipation_j", [](const Simulation& s) { return s.energy.plastic; }},
+      {"rupture_dissipation_j", [](const Simulation& s) { return s.energy.rupture; }},
+      {"boundary_work_j", [](const Simulation& s) { return s.energy.boundary_work; }},
+      {"gravity_work_j", [](const Simulation& s) { return s.energy.gravity_work; }},
+      {"energy_balance_error", [](const Simulation& s) { return s.energy_snapshot().balance_error(); }},
+  };
+}
+
+std::int64_t steps_for(const SimulationParams& p, double dt) {
+  if (p.steps > 0) return p.steps;
+  return static_cast<std::int64_t>(std::ceil(p.duration_s / dt - 1e-9));
+}
+
+namespace {
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s)) return "?";
+  if (s < 120) return fmt::format("{:.0f} s", s);
+  if (s < 7200) return fmt::format("{:.1f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+
+}  // namespace
+
+LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettings& settings) {
+  namespace fs = std::filesystem;
+  LoopResult result;
+  const fs::path out(settings.out_dir);
+  std::ofstream series(out / "series.csv");
+  if (!series) throw std::runtime_error("cannot write " + (out / "series.csv").string());
+  for (std::size_t c = 0; c < control.columns.size(); ++c) series << (c ? "," : "") << control.columns[c].header;
+  series << "\n";
+  std::vector<PvdEntry> particle_snapshots, link_snapshots;
+  const bool vtk = control.vtk_every > 0;
+  if (vtk) fs::create_directories(out / "vtk");
+
+  auto sample = [&]() {
+    ScopedPhase timer(sim.timers, Phase::Output);
+    char cell[32];
+    for (std::size_t c = 0; c < control.columns.size(); ++c) {
+      std::snprintf(cell, sizeof cell, "%.9g", control.columns[c].value(sim));
+      series << (c ? "," : "") << cell;
+    }
+    series << "\n";
+    const double error = sim.energy_snapshot().balance_error();
+    result.max_abs_balance_error = std::max(result.max_abs_balance_error, std::fabs(error));
+    result.final_balance_error = error;
+  };
+  auto snapshot = [&]() {
+    ScopedPhase timer(sim.timers, Phase::Output);
+    const std::string stem = fmt::format("{:08d}", sim.step_count);
+    std::vector<VtkField> extra;
+    if (control.particle_fields) extra = control.particle_fields(sim);
+    write_particles_vtu((out / "vtk" / ("particles_" + stem + ".vtu")).string(), sim, extra);
+    write_links_vtu((out / "vtk" / ("links_" + stem + ".vtu")).string(), sim);
+    particle_snapshots.push_back({sim.time, "particles_" + stem + ".vtu", 0});
+    link_snapshots.push_back({sim.time, "links_" + stem + ".vtu", 0});
+    write_pvd((out / "vtk" / "particles.pvd").string(), particle_snapshots);
+    write_pvd((out / "vtk" / "links.pvd").string(), link_snapshots);
+  };
+
+  const double start = omp_get_wtime();
+  double last_progress = start;
+  sample();
+  if (vtk) snapshot();
+  const std::int64_t first_step = sim.step_count;
+  for (std::int64_t s = 1; s <= control.steps; ++s) {
+    sim.step();
+    const bool last = s == control.steps;
+    bool stop = false;
+    if (control.stop) stop = control.stop(sim, result.stop_reason);
+    if (s % control.series_every == 0 || last || stop) sample();
+    if (vtk && (s % control.vtk_every == 0 || last || stop)) snapshot();
+    const double now = omp_get_wtime();
+    if (settings.progress && now - last_progress > 0.5) {
+      last_progress = now;
+      const double rate = (sim.step_count - first_step) / (now - start);
+      std::fprintf(stderr, "\r  t = %.4e s  step %lld/%lld  %.3g DE-steps/s  ETA %s   ", sim.time,
+                   static_cast<long long>(s), static_cast<long long>(control.steps),
+                   rate * static_cast<double>(sim.particles.size()),
+                   format_duration((control.steps - s) / rate).c_str());
+      std::fflush(stderr);
+    }
+    if (stop) break;
+  }
+  if (settings.progress) std::fprintf(stderr, "\r%100s\r", "");
+  result.steps = sim.step_count - first_step;
+  result.wall_s = omp_get_wtime() - start;
+  return result;
+}
+
+nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, const std::string& scenario_name,
+                                const std::string& type) {
+  nlohmann::json j;
+  const std::size_t n = sim.particles.size();
+  j["scenario"] = scenario_name;
+  j["type"] = type;
+  j["n_particles"] = n;
+  j["n_links_initial"] = sim.initial_link_count();
+  j["mean_links_per_de"] = n ? 2.0 * static_cast<double>(sim.initial_link_count()) / static_cast<double>(n) : 0.0;
+  j["dt_s"] = sim.dt;
+  j["dt_critical_s"] = sim.dt_critical;
+  j["dt_safety"] = sim.params.simulation.dt_safety;
+  j["steps"] = loop.steps;
+  j["simulated_time_s"] = sim.time;
+  j["threads"] = omp_get_max_threads();
+  j["wall_s"] = loop.wall_s;
+  j["particle_steps_per_s"] = loop.wall_s > 0 ? static_cast<double>(n) * static_cast<double>(loop.steps) / loop.wall_s : 0.0;
+  j["neighbour_rebuilds"] = sim.rebuild_count;
+  const EnergySnapshot e = sim.energy_snapshot();
+  j["energy_balance_error"] = e.balance_error();
+  j["energy_balance_error_max_abs"] = loop.max_abs_balance_error;
+  j["energy_j"] = {{"kinetic", e.kinetic},
+                   {"elastic", e.elastic},
+                   {"initial_total", e.initial_total},
+                   {"damping_dissipation", e.ledger.damping},
+                   {"friction_dissipation", e.ledger.friction},
+                   {"plastic_dissipation", e.ledger.plastic},
+                   {"rupture_dissipation", e.ledger.rupture},
+                   {"boundary_work", e.ledger.boundary_work},
+                   {"gravity_work", e.ledger.gravity_work}};
+  if (!loop.stop_reason.empty()) j["stop_reason"] = loop.stop_reason;
+  return j;
+}
+
+std::string performance_report(const Simulation& sim, const LoopResult& loop) {
+  const double n = static_cast<double>(sim.particles.size());
+  const double total = sim.timers.total();
+  std::string r;
+  r += fmt::format("Performance: {:.4g} steps/s, {:.4g} DE-steps/s, {} DEs, {} steps in {:.3f} s on {} threads\n",
+                   loop.wall_s > 0 ? loop.steps / loop.wall_s : 0.0, loop.wall_s > 0 ? n * loop.steps / loop.wall_s : 0.0,
+                   sim.particles.size(), loop.steps, loop.wall_s, omp_get_max_threads());
+  r += fmt::format("{:<10} | {:>10} | {:>6}\n", "Phase", "time (s)", "%");
+  r += "-----------+------------+-------\n";
+  double other = loop.wall_s;
+  for (int p = 0; p < static_cast<int>(Phase::Count); ++p) {
+    if (static_cast<Phase>(p) == Phase::Other) continue;
+    other -= sim.timers.seconds[p];
+  }
+  for (int p = 0; p < static_cast<int>(Phase::Count); ++p) {
+    const Phase phase = static_cast<Phase>(p);
+    const double s = phase == Phase::Other ? std::max(0.0, other) : sim.timers.seconds[p];
+    r += fmt::format("{:<10} | {:>10.4f} | {:>6.2f}\n", PhaseTimers::name(phase), s, loop.wall_s > 0 ? 100.0 * s / loop.wall_s : 0.0);
+  }
+  (void)total;
+  return r;
+}
+
+}  // namespace demcrete

@@ -1,0 +1,60 @@
+// The time loop shared by every scenario: sampling of series columns, VTK
+// snapshots, the progress line, and the end-of-run performance table.
+#pragma once
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/simulation.hpp"
+
+namespace demcrete {
+
+struct RunSettings {
+  std::string out_dir;    // existing, empty folder
+  bool quiet = false;     // no progress line, no end-of-run table
+  bool progress = false;  // a progress line on the terminal
+};
+
+// One column of series.csv: the header names the quantity and its unit.
+struct SeriesColumn {
+  std::string header;
+  std::function<double(const Simulation&)> value;
+};
+
+// The columns every run has: time, step, energies and the balance error.
+std::vector<SeriesColumn> standard_series_columns();
+
+struct LoopControl {
+  std::int64_t steps = 0;           // total steps to run
+  std::int64_t series_every = 1;    // steps between series rows
+  std::int64_t vtk_every = 0;       // steps between VTK snapshots (<= 0: none)
+  std::vector<SeriesColumn> columns;
+  // Called after each step; returns true to stop early (and says why in `reason`).
+  std::function<bool(const Simulation&, std::string& reason)> stop;
+  // Extra per-DE fields for the VTK snapshots (e.g. damage).
+  std::function<std::vector<struct VtkField>(const Simulation&)> particle_fields;
+};
+
+struct LoopResult {
+  std::int64_t steps = 0;
+  double wall_s = 0.0;
+  double max_abs_balance_error = 0.0;
+  double final_balance_error = 0.0;
+  std::string stop_reason;  // empty when all steps ran
+};
+
+// Runs the loop, writing series.csv, vtk/ and the .pvd index into settings.out_dir.
+LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettings& settings);
+
+// Keys every summary.json has (SPEC 7), from the simulation and the loop.
+nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, const std::string& scenario_name,
+                                const std::string& type);
+
+// The end-of-run performance line and phase table (LAMMPS style).
+std::string performance_report(const Simulation& sim, const LoopResult& loop);
+
+// Steps from simulation.steps or simulation.duration_s.
+std::int64_t steps_for(const SimulationParams& p, double dt);
+
+}  // namespace demcrete

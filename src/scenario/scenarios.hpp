@@ -1,0 +1,30 @@
+// Scenario types (SPEC 5, 7): each builds a Simulation from its parameters and
+// runs it. The command line only loads the scenario, picks the output folder
+// and calls run_scenario.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include "core/simulation.hpp"
+#include "io/scenario.hpp"
+#include "scenario/run_loop.hpp"
+
+namespace demcrete {
+
+// Builds everything the run needs, reading every input file: throws
+// InputError on bad input, before any output is written.
+class PreparedRun {
+ public:
+  virtual ~PreparedRun() = default;
+  // Runs and returns summary.json's content; writes series, VTK, final.csv, plots.
+  virtual nlohmann::json run(const RunSettings& settings) = 0;
+};
+
+std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario);
+
+// simulation.type = "free": DEs imported from CSV, walls, gravity, optional cohesive links.
+std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario);
+
+// Final DE state in the import format (SPEC 4).
+void write_final_csv(const std::string& path, const Simulation& sim);
+
+}  // namespace demcrete

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB DEMCRETE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(demcrete_tests ${DEMCRETE_TEST_SOURCES})
+target_link_libraries(demcrete_tests PRIVATE demcrete_lib GTest::gtest GTest::gtest_main)
+target_compile_definitions(demcrete_tests PRIVATE
+  DEMCRETE_SOURCE_DIR="${PROJECT_SOURCE_DIR}" DEMCRETE_BINARY="$<TARGET_FILE:demcrete>")
+add_dependencies(demcrete_tests demcrete)
+gtest_discover_tests(demcrete_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# Command-line tests: run the real binary (exit status, error lines, output files).
+file(GLOB DEMCRETE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.sh)
+foreach(script ${DEMCRETE_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:demcrete> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
+endforeach()

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs what demcrete needs from Debian's packages, when missing (run as root,
+# or with sudo available). Idempotent and quiet when everything is there.
+set -euo pipefail
+packages=(
+  cmake g++ make              # build
+  libeigen3-dev               # small fixed-size vectors (Vec3) in the engine
+  libtomlplusplus-dev         # scenario files (TOML), with line numbers for errors
+  libcli11-dev                # the command line
+  libfmt-dev                  # formatting of reports and file names
+  nlohmann-json3-dev          # summary.json and JSON output
+  libgtest-dev                # the test suite (GoogleTest)
+  libbenchmark-dev            # micro-benchmarks (Google Benchmark)
+  python3-vtk9                # tests read the VTK output with a real VTK reader
+  python3-matplotlib python3-numpy  # PNG plots
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
