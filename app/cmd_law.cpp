@@ -11,6 +11,7 @@
 // the overlap r1 + r2 - D.
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +25,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/params.hpp"
+#include "io/scenario.hpp"
 #include "laws/concrete_law.hpp"
 #include "laws/contact_law.hpp"
 #include "laws/link_state.hpp"
@@ -67,126 +69,34 @@ bool parse_number(const std::string& text, double& value) {
 }
 
 // ---- --set ---------------------------------------------------------------
-// TODO(integration): use io/scenario apply_sets. Until the scenario loader
-// (src/io/scenario.*) lands, this is a minimal key -> field map for the keys
-// the single-link driver uses, with the same range rules.
-
-struct SetValue {
-  enum class Kind { Number, Boolean, String } kind;
-  double number = 0.0;
-  bool boolean = false;
-  std::string text;  // the string (unquoted), or the raw value for messages
-};
-
-// number | true | false | "quoted" | 'quoted' | bare string
-SetValue parse_set_value(const std::string& raw) {
-  const std::string value = trim(raw);
-  SetValue out{SetValue::Kind::String, 0.0, false, value};
-  if (value.size() >= 1 && (value.front() == '"' || value.front() == '\'')) {
-    if (value.size() < 2 || value.back() != value.front())
-      throw InputError("--set", 0, "unterminated quoted value " + value + "; expected a closing " +
-                                       std::string(1, value.front()));
-    out.text = value.substr(1, value.size() - 2);
-    return out;
-  }
-  if (value == "true" || value == "false") {
-    out.kind = SetValue::Kind::Boolean;
-    out.boolean = value == "true";
-    return out;
-  }
-  if (parse_number(value, out.number)) out.kind = SetValue::Kind::Number;
-  return out;
-}
-
-// Allowed range of a number key: lower bound (open or closed), optional upper bound.
-struct NumberKey {
-  const char* key;
-  double* field;
-  double lower;
-  bool lower_open;   // value must be > lower (else >= lower)
-  double upper;      // NaN: none
-  bool upper_open;   // value must be < upper (else <= upper)
-};
-
-std::string range_text(const NumberKey& k) {
-  std::string text = std::string("a number ") + (k.lower_open ? "> " : ">= ");
-  char bound[64];
-  std::snprintf(bound, sizeof bound, "%g", k.lower);
-  text += bound;
-  if (!std::isnan(k.upper)) {
-    std::snprintf(bound, sizeof bound, "%g", k.upper);
-    text += std::string(" and ") + (k.upper_open ? "< " : "<= ") + bound;
-  }
-  return text;
-}
-
+// --set goes through the scenario loader's schema (same keys, types and ranges
+// as a scenario file); link.material picks the law and is the driver's own key.
 void apply_set(DriverSetup& setup, const std::string& assignment) {
   const auto equals = assignment.find('=');
-  if (equals == std::string::npos)
-    throw InputError("--set", 0, "'" + assignment + "' is not KEY=VALUE; expected e.g. concrete.zeta1=10");
-  const std::string key = trim(assignment.substr(0, equals));
-  const SetValue value = parse_set_value(assignment.substr(equals + 1));
-  ConcreteParams& c = setup.concrete;
-  SteelParams& s = setup.steel;
-  LinkDriverParams& l = setup.link;
-  const double none = std::nan("");
-  // SPEC 3.8 keys; ranges: stiffnesses, strengths and ratios that divide must be > 0,
-  // lambda >= 1 (a link needs D <= lambda (R_i + R_j) at contact), angles in [0, 90).
-  const NumberKey numbers[] = {
-      {"concrete.density_kg_m3", &c.density_kg_m3, 0.0, true, none, false},
-      {"concrete.young_pa", &c.young_pa, 0.0, true, none, false},
-      {"concrete.ks_over_kn", &c.ks_over_kn, 0.0, false, none, false},
-      {"concrete.cohesion_pa", &c.cohesion_pa, 0.0, false, none, false},
-      {"concrete.friction_deg", &c.friction_deg, 0.0, false, 90.0, true},
-      {"concrete.softening", &c.softening, 0.0, true, none, false},
-      {"concrete.tension_ratio", &c.tension_ratio, 0.0, true, none, false},
-      {"concrete.zeta1", &c.zeta1, 0.0, true, none, false},
-      {"concrete.zeta2", &c.zeta2, 0.0, true, none, false},
-      {"concrete.sigma_c1_pa", &c.sigma_c1_pa, 0.0, true, none, false},
-      {"concrete.eps_c2", &c.eps_c2, 0.0, false, none, false},
-      {"concrete.unload_ratio", &c.unload_ratio, 0.0, true, none, false},
-      {"concrete.rolling_stiffness", &c.rolling_stiffness, 0.0, false, none, false},
-      {"concrete.moment_limit", &c.moment_limit, 0.0, false, none, false},
-      {"concrete.interaction_range", &c.interaction_range, 1.0, false, none, false},
-      {"steel.young_pa", &s.young_pa, 0.0, true, none, false},
-      {"steel.yield_pa", &s.yield_pa, 0.0, true, none, false},
-      {"steel.rupture_strain", &s.rupture_strain, 0.0, true, none, false},
-      {"steel.density_kg_m3", &s.density_kg_m3, 0.0, true, none, false},
-      {"steel.hardening_ratio", &s.hardening_ratio, 0.0, false, 1.0, true},
-      {"link.r1_m", &l.r1_m, 0.0, true, none, false},
-      {"link.r2_m", &l.r2_m, 0.0, true, none, false},
-      {"link.d_init_m", &l.d_init_m, 0.0, false, none, false},
-  };
-  for (const NumberKey& k : numbers) {
-    if (key != k.key) continue;
-    if (value.kind != SetValue::Kind::Number)
-      throw InputError("--set", 0, key + " = " + value.text + " is not a number; expected " + range_text(k));
-    const double x = value.number;
-    const bool below = k.lower_open ? !(x > k.lower) : !(x >= k.lower);
-    const bool above = !std::isnan(k.upper) && (k.upper_open ? !(x < k.upper) : !(x <= k.upper));
-    if (below || above)
-      throw InputError("--set", 0, key + " = " + value.text + " is out of range; expected " + range_text(k));
-    *k.field = x;
-    return;
+  std::string key = equals == std::string::npos ? assignment : assignment.substr(0, equals);
+  while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
+  while (!key.empty() && std::isspace(static_cast<unsigned char>(key.front()))) key.erase(key.begin());
+  if (key == "link.material" && equals != std::string::npos) {
+    std::string value = assignment.substr(equals + 1);
+    value.erase(0, value.find_first_not_of(" \t\""));
+    value.erase(value.find_last_not_of(" \t\"") + 1);
+    if (value == "concrete" || value == "steel") {
+      setup.steel_link = value == "steel";
+      return;
+    }
+    throw InputError("--set", 0, key + " = " + value + " is not a material; expected \"concrete\" or \"steel\"");
   }
-  if (key == "concrete.shear_breaks_link") {
-    if (value.kind != SetValue::Kind::Boolean)
-      throw InputError("--set", 0, key + " = " + value.text + " is not a boolean; expected true or false");
-    c.shear_breaks_link = value.boolean;
-    return;
-  }
-  if (key == "concrete.law") {
-    if (value.kind == SetValue::Kind::String && value.text == "hardening") { c.law = ConcreteLaw::Hardening; return; }
-    if (value.kind == SetValue::Kind::String && value.text == "brittle") { c.law = ConcreteLaw::Brittle; return; }
-    throw InputError("--set", 0, key + " = " + value.text + " is not a law; expected \"hardening\" or \"brittle\"");
-  }
-  if (key == "link.material") {
-    if (value.kind == SetValue::Kind::String && value.text == "concrete") { setup.steel_link = false; return; }
-    if (value.kind == SetValue::Kind::String && value.text == "steel") { setup.steel_link = true; return; }
-    throw InputError("--set", 0, key + " = " + value.text + " is not a material; expected \"concrete\" or \"steel\"");
-  }
-  throw InputError("--set", 0, "unknown key '" + key + "'; the law driver accepts concrete.*, steel.* (SPEC 3.8), "
-                               "link.r1_m, link.r2_m, link.d_init_m and link.material");
+  if (key.rfind("concrete.", 0) != 0 && key.rfind("steel.", 0) != 0 && key.rfind("link.", 0) != 0)
+    throw InputError("--set", 0, "unknown key '" + key + "'; the law driver accepts concrete.*, steel.* (SPEC 3.8), "
+                                 "link.r1_m, link.r2_m, link.d_init_m and link.material");
+  Params params;
+  params.concrete = setup.concrete;
+  params.steel = setup.steel;
+  params.link = setup.link;
+  demcrete::apply_set(params, assignment);
+  setup.concrete = params.concrete;
+  setup.steel = params.steel;
+  setup.link = params.link;
 }
 
 // ---- history CSV ---------------------------------------------------------

@@ -374,8 +374,13 @@ void Simulation::compute_interaction_forces() {
           const double shear_energy = 0.5 * shear.squaredNorm() / ks;
           if (shear.norm() > limit) shear *= limit / shear.norm();
           dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() / ks;
+          // A link that breaks in compression hands part of its energy to the contact
+          // it becomes: only the rest is released.
           const double overlap = touch - distance;
-          if (overlap > 0.0) dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() / ks;
+          if (overlap > 0.0) {
+            dissipated[2] -= 0.5 * kn * overlap * overlap;
+            dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() / ks;
+          }
         }
       } else {
         const double kn = contact_kn(i, j), ks = ks_over_kn * kn;
