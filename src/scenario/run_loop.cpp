@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fmt/core.h>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 
+#include "analysis/link_statistics.hpp"
 #include "io/vtk.hpp"
 
 namespace demcrete {
@@ -27,6 +29,43 @@ std::vector<SeriesColumn> standard_series_columns() {
       {"boundary_work_j", [](const Simulation& s) { return s.energy.boundary_work; }},
       {"gravity_work_j", [](const Simulation& s) { return s.energy.gravity_work; }},
       {"energy_balance_error", [](const Simulation& s) { return s.energy_snapshot().balance_error(); }},
+  };
+}
+
+std::vector<SeriesColumn> link_series_columns() {
+  // Fractions of the initial concrete cohesive links (SPEC 3.1, 6); the
+  // statistics are computed once per sample and shared by the columns.
+  struct Cache {
+    const Simulation* sim = nullptr;
+    std::int64_t step = -1;
+    LinkStatistics stats;
+  };
+  auto cache = std::make_shared<Cache>();
+  auto stats = [cache](const Simulation& s) -> const LinkStatistics& {
+    if (cache->sim != &s || cache->step != s.step_count) {
+      cache->sim = &s;
+      cache->step = s.step_count;
+      cache->stats = link_statistics(s);
+    }
+    return cache->stats;
+  };
+  auto column = [stats](std::string header, auto count) {
+    return SeriesColumn{std::move(header), [stats, count](const Simulation& s) {
+                          const LinkStatistics& st = stats(s);
+                          return st.fraction(count(st));
+                        }};
+  };
+  auto state = [](LinkState ls) { return [ls](const LinkStatistics& st) { return st.by_state[static_cast<int>(ls)]; }; };
+  return {
+      column("hardening_fraction", [](const LinkStatistics& st) { return st.hardening(); }),
+      column("hardening_ever_fraction", [](const LinkStatistics& st) { return st.ever_hardened; }),
+      column("tension_fraction", [](const LinkStatistics& st) { return st.in_tension; }),
+      column("broken_fraction", [](const LinkStatistics& st) { return st.broken; }),
+      column("elastic_fraction", state(LinkState::Elastic)),
+      column("hardening1_fraction", state(LinkState::Hardening1)),
+      column("hardening2_fraction", state(LinkState::Hardening2)),
+      column("unloading_fraction", state(LinkState::Unloading)),
+      column("softening_fraction", state(LinkState::Softening)),
   };
 }
 

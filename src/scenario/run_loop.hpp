@@ -24,6 +24,8 @@ struct SeriesColumn {
 
 // The columns every run has: time, step, energies and the balance error.
 std::vector<SeriesColumn> standard_series_columns();
+// Fractions of the initial concrete cohesive links per state (SPEC 3.1, 6).
+std::vector<SeriesColumn> link_series_columns();
 
 struct LoopControl {
   std::int64_t steps = 0;           // total steps to run
