@@ -231,6 +231,7 @@ void Simulation::step() {
     compute_interaction_forces();
     compute_body_contact_forces();
     gather_forces();
+    first_evaluation_ = false;
   }
   {
     ScopedPhase timer(timers, Phase::Integration);
@@ -264,7 +265,9 @@ double Simulation::plastic_closure_of(std::size_t k) const {
 void Simulation::compute_interaction_forces() {
   InteractionStore& s = interactions;
   const ParticleStore& P = particles;
-  const double step = dt;
+  // Increments since the last evaluation; none at the first one (t = 0 is the
+  // reference state: links are at rest, contacts start without shear).
+  const double step = first_evaluation_ ? 0.0 : dt;
   const double ks_over_kn = params.concrete.ks_over_kn;
   const double tan_phi = tan_friction_;
   const ConcreteParams& concrete = params.concrete;
@@ -411,7 +414,7 @@ void Simulation::compute_body_contact_forces() {
   const ParticleStore& P = particles;
   const std::size_t n_walls = walls.size();
   const double ks_over_kn = params.concrete.ks_over_kn;
-  const double step = dt;
+  const double step = first_evaluation_ ? 0.0 : dt;
   const long n = static_cast<long>(body_contacts.size());
 #pragma omp parallel for schedule(static)
   for (long c = 0; c < n; ++c) {
@@ -573,6 +576,7 @@ void Simulation::integrate() {
     max_displacement2 = std::max(max_displacement2, part.max_displacement2);
   }
   double kinetic = sums[0];
+  const EnergyLedger before = energy;
   energy.damping += sums[1];
   energy.gravity_work += sums[2];
   energy.boundary_work += sums[3];
@@ -610,6 +614,11 @@ void Simulation::integrate() {
     body_rotation_since_build_[b] += angle;
   }
   kinetic_ = kinetic;
+  // These works are those of the step's forces over [t - dt/2, t + dt/2]: half of
+  // it lies past the instant t at which the kinetic and elastic energies are taken.
+  half_step_ahead_.damping = 0.5 * (energy.damping - before.damping);
+  half_step_ahead_.gravity_work = 0.5 * (energy.gravity_work - before.gravity_work);
+  half_step_ahead_.boundary_work = 0.5 * (energy.boundary_work - before.boundary_work);
 }
 
 double Simulation::compute_elastic_energy() const {
@@ -670,6 +679,9 @@ EnergySnapshot Simulation::energy_snapshot() const {
   e.elastic = elastic_;
   e.initial_total = initial_energy_;
   e.ledger = energy;
+  e.ledger.damping -= half_step_ahead_.damping;
+  e.ledger.gravity_work -= half_step_ahead_.gravity_work;
+  e.ledger.boundary_work -= half_step_ahead_.boundary_work;
   return e;
 }
 

@@ -49,7 +49,7 @@ class Simulation {
   double time = 0.0;         // s
   std::int64_t step_count = 0;
   std::int64_t rebuild_count = 0;
-  EnergyLedger energy;
+  EnergyLedger energy;  // cumulative, through the end of the last step (energy_snapshot() centres it at t)
   PhaseTimers timers;
 
   // Creates cohesive links (if params.simulation.cohesive) and the first
@@ -98,11 +98,13 @@ class Simulation {
   std::vector<Vec3> wall_point_at_build_;
   double max_displacement_ = 0.0;  // m, largest DE displacement since the last build
   double kinetic_ = 0.0;
+  EnergyLedger half_step_ahead_;  // part of the last step's works that lies past t
   double elastic_ = 0.0;
   double initial_energy_ = 0.0;
   std::size_t initial_links_ = 0;
   std::vector<CandidatePair> pair_buffer_;
   bool initialised_ = false;
+  bool first_evaluation_ = true;
 };
 
 }  // namespace demcrete
