@@ -9,3 +9,7 @@ grep -q "^Neighbour" "$WORK/stdout.txt" || fail "no phase table"
 sed "s|cloud.csv|out/final.csv|" "$WORK/box.toml" > "$WORK/continue.toml"
 "$DEMCRETE" run "$WORK/continue.toml" --out "$WORK/out2" --quiet --set simulation.steps=10
 /usr/bin/python3 "$SRC/tests/data/check_outputs.py" "$WORK/out" 200
+# The embedded default (a cohesive block thrown on a floor), shortened: link outputs.
+"$DEMCRETE" run --out "$WORK/default" --quiet --set simulation.duration_s=0.001
+n=$(($(wc -l < "$WORK/default/final.csv") - 1))
+/usr/bin/python3 "$SRC/tests/data/check_outputs.py" "$WORK/default" "$n" links

@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """Reads back every output of a run: summary.json, series.csv, final.csv, and the
-VTK snapshots with VTK's own XML reader. usage: check_outputs.py OUT_DIR N_DES"""
+VTK snapshots with VTK's own XML reader. usage: check_outputs.py OUT_DIR N_DES [links]
+With "links": the run had cohesive links, so the link snapshots hold lines with
+their state and normal force, the DEs a damage field, series.csv the link fractions."""
 import csv, json, math, os, sys
 import xml.etree.ElementTree as ET
 import vtk
 
 out, n = sys.argv[1], int(sys.argv[2])
+with_links = len(sys.argv) > 3 and sys.argv[3] == "links"
 failures = []
 def check(cond, what):
     if not cond:
@@ -53,6 +56,25 @@ for d in links:
     reader.SetFileName(os.path.join(out, "vtk", d.get("file")))
     reader.Update()
     check(reader.GetErrorCode() == 0, f"{d.get('file')} readable")
+    grid = reader.GetOutput()
+    if with_links:
+        check(grid.GetNumberOfCells() == summary["n_links_initial"], f"{d.get('file')}: one line per initial link")
+        check(grid.GetCellType(0) == vtk.VTK_LINE, "links are lines")
+        for name in ["state", "normal_force_n"]:
+            check(grid.GetCellData().GetArray(name) is not None, f"{d.get('file')}: link field {name}")
+if with_links:
+    for name in ["hardening_fraction", "tension_fraction", "broken_fraction", "hardening_ever_fraction"]:
+        check(name in header, f"series.csv has {name}")
+    last = ET.parse(os.path.join(out, "vtk", "particles.pvd")).getroot().findall(".//DataSet")[-1]
+    reader = vtk.vtkXMLUnstructuredGridReader()
+    reader.SetFileName(os.path.join(out, "vtk", last.get("file")))
+    reader.Update()
+    damage = reader.GetOutput().GetPointData().GetArray("damage")
+    check(damage is not None, "DEs carry a damage field")
+    if damage is not None:
+        values = [damage.GetValue(i) for i in range(n)]
+        check(all(0.0 <= v <= 1.0 for v in values), "damage in [0, 1]")
+        check(max(values) > 0.0, "some DE is damaged")
 
 if failures:
     print("\n".join("FAIL: " + f for f in failures))
