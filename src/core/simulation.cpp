@@ -115,6 +115,7 @@ void Simulation::create_cohesive_links() {
 }
 
 bool Simulation::needs_rebuild() const {
+  if (rebuild_requested_) return true;
   // Two DEs approach each other by at most twice the largest displacement.
   if (2.0 * max_displacement_ > skin_) return true;
   for (std::size_t w = 0; w < walls.size(); ++w)
@@ -130,6 +131,7 @@ bool Simulation::needs_rebuild() const {
 void Simulation::rebuild_neighbours() {
   ScopedPhase timer(timers, Phase::Neighbour);
   ++rebuild_count;
+  rebuild_requested_ = false;
   find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_);
 
   // Merge the sorted candidate pairs with the sorted store: links (intact or

@@ -61,6 +61,10 @@ class Simulation {
 
   // Energies of the last completed step n: kinetic (1/2) m v(n-1/2).v(n+1/2),
   // elastic at the positions x(n) its forces were computed from.
+  // Forces a neighbour rebuild at the next step (after radii or positions were
+  // changed from outside, e.g. by the packing builder).
+  void request_rebuild() { rebuild_requested_ = true; }
+
   double kinetic_energy() const { return kinetic_; }
   double elastic_energy() const { return elastic_; }
   EnergySnapshot energy_snapshot() const;
@@ -105,6 +109,7 @@ class Simulation {
   std::vector<CandidatePair> pair_buffer_;
   bool initialised_ = false;
   bool first_evaluation_ = true;
+  bool rebuild_requested_ = false;
 };
 
 }  // namespace demcrete

@@ -1,0 +1,265 @@
+#include "build/packing.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/core.h>
+#include <random>
+#include <stdexcept>
+
+#include "contact/neighbour_search.hpp"
+#include "io/particles_csv.hpp"
+
+namespace demcrete {
+
+namespace {
+
+constexpr int kAlgorithmVersion = 1;
+
+double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
+
+// Radius by inverse transform of the number distribution.
+double draw_radius(const PackingSpec& spec, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double u = u01(rng);
+  if (spec.distribution.empty()) return spec.r_min_m + (spec.r_max_m - spec.r_min_m) * u;
+  const auto& d = spec.distribution;
+  if (u <= d.front().second) return d.front().first;
+  for (std::size_t k = 1; k < d.size(); ++k)
+    if (u <= d[k].second) {
+      const double f = (u - d[k - 1].second) / std::max(d[k].second - d[k - 1].second, 1e-300);
+      return d[k - 1].first + f * (d[k].first - d[k - 1].first);
+    }
+  return d.back().first;
+}
+
+}  // namespace
+
+double packing_volume(const PackingSpec& spec) {
+  if (spec.shape == PackingShape::Cylinder) return kPi * 0.25 * spec.size_m.x() * spec.size_m.x() * spec.size_m.z();
+  return spec.size_m.x() * spec.size_m.y() * spec.size_m.z();
+}
+
+Packing build_packing(const PackingSpec& spec) {
+  const double start = omp_get_wtime();
+  if (!(spec.r_min_m > 0.0 && spec.r_max_m >= spec.r_min_m)) throw std::invalid_argument("packing: need 0 < r_min <= r_max");
+  std::mt19937_64 rng(spec.seed);
+  // A cylinder is cut from a box packing of its bounding box: no wall layering on
+  // its lateral surface.
+  const Vec3 box = spec.shape == PackingShape::Cylinder ? Vec3(spec.size_m.x(), spec.size_m.x(), spec.size_m.z()) : spec.size_m;
+  const double box_volume = box.x() * box.y() * box.z();
+
+  // Radii until the target solid volume is reached, sorted largest first.
+  std::vector<double> radii;
+  double solid = 0.0;
+  while (solid < spec.target_fraction * box_volume) {
+    radii.push_back(draw_radius(spec, rng));
+    solid += sphere_volume(radii.back());
+  }
+  std::sort(radii.begin(), radii.end(), std::greater<>());
+
+  // Random centres at the final radii (heavily overlapping), then the overlap
+  // energy E = sum (1/2) overlap^2 over DE pairs and walls is minimised with FIRE
+  // (Bitzek et al. 2006: damped dynamics whose velocity is turned along the force
+  // and whose step adapts): a jammed, isotropic, nearly overlap-free packing when
+  // the target fraction is below jamming. docs/model.md compares the methods.
+  std::size_t n = radii.size();
+  std::vector<Vec3> x(n), v(n, Vec3::Zero()), f(n);
+  std::vector<double> overlap_sum(n, 0.0);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (std::size_t p = 0; p < n; ++p)
+    x[p] = Vec3(radii[p] + (box.x() - 2 * radii[p]) * u01(rng), radii[p] + (box.y() - 2 * radii[p]) * u01(rng),
+                radii[p] + (box.z() - 2 * radii[p]) * u01(rng));
+  std::vector<CandidatePair> pairs;
+  std::vector<Vec3> x_at_search;
+  const double skin = 0.3 * radii.back();
+  double worst = 1e300;
+  auto compute_forces = [&]() {
+    double max_move2 = 0.0;
+    for (std::size_t p = 0; p < x_at_search.size(); ++p) max_move2 = std::max(max_move2, (x[p] - x_at_search[p]).squaredNorm());
+    if (x_at_search.empty() || 4.0 * max_move2 > skin * skin) {
+      find_pairs(x, radii, 1.0, skin, pairs);
+      x_at_search = x;
+    }
+    std::fill(f.begin(), f.end(), Vec3::Zero());
+    std::fill(overlap_sum.begin(), overlap_sum.end(), 0.0);
+    worst = 0.0;
+    for (const CandidatePair& c : pairs) {
+      Vec3 d = x[c.second] - x[c.first];
+      double distance = d.norm();
+      if (distance < 1e-12 * radii.back()) {  // coincident centres: separate along a fixed axis
+        d = Vec3::UnitX();
+        distance = 1.0;
+      }
+      const double overlap = radii[c.first] + radii[c.second] - distance;
+      if (overlap <= 0.0) continue;
+      worst = std::max(worst, overlap / std::min(radii[c.first], radii[c.second]));
+      const Vec3 push = d * (overlap / distance);
+      f[c.first] -= push;
+      f[c.second] += push;
+      overlap_sum[c.first] += overlap / radii[c.first];
+      overlap_sum[c.second] += overlap / radii[c.second];
+    }
+    for (std::size_t p = 0; p < n; ++p)
+      for (int d = 0; d < 3; ++d) {
+        const double low = radii[p] - x[p][d], high = x[p][d] + radii[p] - box[d];
+        if (low > 0.0) f[p][d] += low, worst = std::max(worst, low / radii[p]);
+        if (high > 0.0) f[p][d] -= high, worst = std::max(worst, high / radii[p]);
+      }
+  };
+  // FIRE with unit masses and unit stiffness (lengths in m, "time" in steps).
+  double step = 0.05, alpha = 0.1;
+  const double step_max = 0.25;
+  int since_negative = 0, iteration = 0;
+  compute_forces();
+  const double tolerance = 1e-3;
+  // Above the jamming fraction (small boxes, where the walls loosen the packing)
+  // no overlap-free state exists: every 3000 iterations without one, the 0.3 % of
+  // DEs with the largest relative overlap are taken out, so the fraction settles
+  // just below jamming with every radius still in [r_min, r_max].
+  int removed = 0;
+  for (; iteration < 60000 && worst > tolerance; ++iteration) {
+    if (iteration > 0 && iteration % 3000 == 0) {
+      std::vector<std::size_t> order(n);
+      for (std::size_t p = 0; p < n; ++p) order[p] = p;
+      const std::size_t drop = std::max<std::size_t>(1, n * 3 / 1000);
+      std::partial_sort(order.begin(), order.begin() + drop, order.end(), [&](std::size_t a, std::size_t b) {
+        return overlap_sum[a] != overlap_sum[b] ? overlap_sum[a] > overlap_sum[b] : a < b;
+      });
+      std::vector<char> keep(n, 1);
+      for (std::size_t k = 0; k < drop; ++k) keep[order[k]] = 0;
+      std::size_t m = 0;
+      for (std::size_t p = 0; p < n; ++p)
+        if (keep[p]) {
+          x[m] = x[p];
+          v[m] = v[p];
+          radii[m] = radii[p];
+          ++m;
+        }
+      n = m;
+      x.resize(n);
+      v.resize(n);
+      f.resize(n);
+      radii.resize(n);
+      overlap_sum.resize(n);
+      removed += static_cast<int>(drop);
+      x_at_search.clear();
+      compute_forces();
+    }
+    for (std::size_t p = 0; p < n; ++p) {  // semi-implicit Euler
+      v[p] += f[p] * step;
+      x[p] += v[p] * step;
+    }
+    compute_forces();
+    double power = 0.0, v2 = 0.0, f2 = 0.0;
+    for (std::size_t p = 0; p < n; ++p) {
+      power += f[p].dot(v[p]);
+      v2 += v[p].squaredNorm();
+      f2 += f[p].squaredNorm();
+    }
+    const double mix = f2 > 0.0 ? alpha * std::sqrt(v2 / f2) : 0.0;
+    for (std::size_t p = 0; p < n; ++p) v[p] = (1.0 - alpha) * v[p] + mix * f[p];
+    if (power > 0.0) {
+      if (++since_negative > 5) {
+        step = std::min(step * 1.1, step_max);
+        alpha *= 0.99;
+      }
+    } else {
+      since_negative = 0;
+      step *= 0.5;
+      alpha = 0.1;
+      std::fill(v.begin(), v.end(), Vec3::Zero());
+    }
+  }
+  (void)removed;
+
+  Packing out;
+  const double cylinder_radius = 0.5 * spec.size_m.x();
+  const Vec3 axis_centre(cylinder_radius, cylinder_radius, 0.0);
+  double volume = 0.0;
+  for (std::size_t p = 0; p < radii.size(); ++p) {
+    Vec3 xp = x[p];
+    if (spec.shape == PackingShape::Cylinder) {
+      const Vec3 from_axis(xp.x() - axis_centre.x(), xp.y() - axis_centre.y(), 0.0);
+      if (from_axis.norm() > cylinder_radius - 0.5 * radii[p]) continue;
+      xp = Vec3(from_axis.x(), from_axis.y(), xp.z());  // cylinder axis through the origin
+    }
+    out.centres.push_back(xp);
+    out.radii.push_back(radii[p]);
+    volume += sphere_volume(radii[p]);
+  }
+  out.solid_fraction = volume / packing_volume(spec);
+  // Contacts among the kept DEs.
+  find_pairs(out.centres, out.radii, 1.0, 1e-3 * spec.r_min_m, pairs);
+  out.mean_contacts = out.centres.empty() ? 0.0 : 2.0 * static_cast<double>(pairs.size()) / out.centres.size();
+  for (const CandidatePair& c : pairs) {
+    const double ri = out.radii[c.first], rj = out.radii[c.second];
+    const double overlap = ri + rj - (out.centres[c.second] - out.centres[c.first]).norm();
+    out.max_overlap_ratio = std::max(out.max_overlap_ratio, overlap / std::min(ri, rj));
+  }
+  out.build_s = omp_get_wtime() - start;
+  return out;
+}
+
+std::string packing_key(const PackingSpec& spec) {
+  // FNV-1a over a canonical text of every parameter.
+  std::string text = fmt::format("v{};{};{:.17g},{:.17g},{:.17g};{:.17g},{:.17g};{};{:.17g}", kAlgorithmVersion,
+                                 static_cast<int>(spec.shape), spec.size_m.x(), spec.size_m.y(), spec.size_m.z(),
+                                 spec.r_min_m, spec.r_max_m, spec.seed, spec.target_fraction);
+  for (const auto& [r, f] : spec.distribution) text += fmt::format(";{:.17g}:{:.17g}", r, f);
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{}-{:016x}", spec.shape == PackingShape::Cylinder ? "cylinder" : "box", h);
+}
+
+std::string default_packing_cache() {
+  const char* env = std::getenv("DEMCRETE_CACHE");
+  return env && *env ? std::string(env) : std::string("cache/packings");
+}
+
+Packing cached_packing(const PackingSpec& spec, const std::string& cache_dir) {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::path(cache_dir) / (packing_key(spec) + ".csv");
+  std::error_code ec;
+  if (fs::is_regular_file(file, ec)) {
+    const double start = omp_get_wtime();
+    Packing out;
+    double volume = 0.0;
+    for (const ParticleRecord& r : read_particles_csv(file.string())) {
+      out.centres.push_back(r.position);
+      out.radii.push_back(r.radius);
+      volume += sphere_volume(r.radius);
+    }
+    out.solid_fraction = volume / packing_volume(spec);
+    std::vector<CandidatePair> pairs;
+    find_pairs(out.centres, out.radii, 1.0, 1e-3 * spec.r_min_m, pairs);
+    out.mean_contacts = out.centres.empty() ? 0.0 : 2.0 * static_cast<double>(pairs.size()) / out.centres.size();
+    for (const CandidatePair& c : pairs) {
+      const double ri = out.radii[c.first], rj = out.radii[c.second];
+      out.max_overlap_ratio = std::max(out.max_overlap_ratio, (ri + rj - (out.centres[c.second] - out.centres[c.first]).norm()) / std::min(ri, rj));
+    }
+    out.from_cache = true;
+    out.cache_file = file.string();
+    out.build_s = omp_get_wtime() - start;
+    return out;
+  }
+  Packing out = build_packing(spec);
+  fs::create_directories(cache_dir, ec);
+  std::vector<ParticleRecord> records;
+  for (std::size_t p = 0; p < out.centres.size(); ++p)
+    records.push_back({out.centres[p], out.radii[p], Vec3::Zero(), Material::Concrete, false});
+  // Written under a temporary name, then renamed: a cache file is always whole.
+  const fs::path tmp = file.string() + ".tmp";
+  write_particles_csv(tmp.string(), records);
+  fs::rename(tmp, file, ec);
+  out.cache_file = file.string();
+  return out;
+}
+
+}  // namespace demcrete
