@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -52,6 +53,21 @@ fs::path choose_output_folder(const RunOptions& o, const std::string& name, bool
   }
 }
 
+// PNG figures of the main curves (SPEC 7) by tools/plot_results.py, with
+// Debian's python3-matplotlib; a missing Python is a warning, not a failure.
+void make_plots(const fs::path& out, bool quiet) {
+  const char* env = std::getenv("DEMCRETE_TOOLS");
+  const fs::path tools = env && *env ? fs::path(env) : fs::path(DEMCRETE_TOOLS_DIR);
+  const fs::path script = tools / "plot_results.py";
+  std::error_code ec;
+  if (!fs::exists(script, ec) || !fs::exists("/usr/bin/python3", ec)) {
+    if (!quiet) std::fprintf(stderr, "warning: no plots: %s or /usr/bin/python3 not found\n", script.c_str());
+    return;
+  }
+  const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + out.string() + "'" + (quiet ? " --quiet" : "");
+  if (std::system(command.c_str()) != 0 && !quiet) std::fprintf(stderr, "warning: plotting failed (%s)\n", command.c_str());
+}
+
 int run(const RunOptions& o) {
   try {
     const Scenario scenario = o.scenario.empty()
@@ -71,6 +87,7 @@ int run(const RunOptions& o) {
                   scenario.file.c_str(), omp_get_max_threads(), out.c_str());
     nlohmann::json summary = prepared->run(settings);
     std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+    make_plots(out, o.quiet);
     return 0;
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.formatted().c_str());

@@ -120,7 +120,9 @@ TEST_P(BondedEnergy, BalanceClosesThroughPlasticityAndRupture) {
   EXPECT_GT(st.broken, 0u) << c.name;
   EXPECT_GT(sim.energy.rupture, 0.0);
   EXPECT_GT(sim.energy.plastic, 0.0);
-  if (c.block) EXPECT_GT(st.ever_hardened, 0u);
+  if (c.block) {
+    EXPECT_GT(st.ever_hardened, 0u);
+  }
   EXPECT_LT(worst, 0.01) << c.name;
   std::printf("[ measured ] %s: largest |balance error| %.2e, plastic %.3g J, rupture %.3g J, broken %zu of %zu\n", c.name,
               worst, sim.energy.plastic, sim.energy.rupture, st.broken, st.initial_cohesive);

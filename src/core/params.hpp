@@ -97,6 +97,18 @@ struct ParticlesParams {           // [particles]
   Vec3 fcc_velocity_m_s = Vec3::Zero();
 };
 
+// Laboratory specimens (SPEC 4, 5): the uniaxial cylinder and the hydrostatic cube.
+struct SpecimenParams {            // [specimen]
+  double diameter_m = 0.16;        // uniaxial cylinder (standard 16 x 32 cm)
+  double height_m = 0.32;
+  double edge_m = 0.1;             // hydrostatic cube
+  double strain_rate_s = 0.5;      // 1/s: uniaxial axial strain rate; hydrostatic strain rate per axis
+  double platen_friction_deg = 0.0;
+  double stop_stress_ratio = 0.3;  // uniaxial: stop once past the peak and below this fraction of it
+  double max_strain = 0.01;        // uniaxial: axial strain limit; hydrostatic: per-axis strain limit 0.1
+  double max_mean_stress_pa = 650e6;  // hydrostatic: load to this mean stress, then unload
+};
+
 struct LinkDriverParams {          // [link], single-link driver only
   double r1_m = 0.01;
   double r2_m = 0.01;
@@ -112,6 +124,7 @@ struct Params {
   SimulationParams simulation;
   ParticlesParams particles;
   LinkDriverParams link;
+  SpecimenParams specimen;
   std::vector<WallParams> walls;
 };
 

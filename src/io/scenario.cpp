@@ -363,6 +363,16 @@ const std::vector<Rule<Params>>& param_rules() {
     r.push_back(vector("particles.fcc_velocity_m_s", field(&P::particles, &ParticlesParams::fcc_velocity_m_s),
                        any_number(), Direction::Any));
 
+    using Spe = SpecimenParams;
+    r.push_back(real("specimen.diameter_m", field(&P::specimen, &Spe::diameter_m), positive()));
+    r.push_back(real("specimen.height_m", field(&P::specimen, &Spe::height_m), positive()));
+    r.push_back(real("specimen.edge_m", field(&P::specimen, &Spe::edge_m), positive()));
+    r.push_back(real("specimen.strain_rate_s", field(&P::specimen, &Spe::strain_rate_s), positive()));
+    r.push_back(real("specimen.platen_friction_deg", field(&P::specimen, &Spe::platen_friction_deg), angle_deg()));
+    r.push_back(real("specimen.stop_stress_ratio", field(&P::specimen, &Spe::stop_stress_ratio), closed_open(0.0, 1.0)));
+    r.push_back(real("specimen.max_strain", field(&P::specimen, &Spe::max_strain), positive()));
+    r.push_back(real("specimen.max_mean_stress_pa", field(&P::specimen, &Spe::max_mean_stress_pa), positive()));
+
     r.push_back(real("link.r1_m", field(&P::link, &LinkDriverParams::r1_m), positive()));
     r.push_back(real("link.r2_m", field(&P::link, &LinkDriverParams::r2_m), positive()));
     r.push_back(real("link.d_init_m", field(&P::link, &LinkDriverParams::d_init_m), non_negative()));

@@ -90,7 +90,10 @@ std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario) { return std
 std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario) {
   const std::string& type = scenario.params.simulation.type;
   if (type == "free") return prepare_free(scenario);
-  throw InputError(scenario.file, 0, "simulation.type \"" + type + "\" is not available yet; available: \"free\"");
+  if (type == "uniaxial") return prepare_uniaxial(scenario);
+  if (type == "hydrostatic") return prepare_hydrostatic(scenario);
+  throw InputError(scenario.file, 0,
+                   "simulation.type \"" + type + "\" is not available yet; available: \"free\", \"uniaxial\", \"hydrostatic\"");
 }
 
 }  // namespace demcrete

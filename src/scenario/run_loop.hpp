@@ -33,7 +33,8 @@ struct LoopControl {
   std::int64_t vtk_every = 0;       // steps between VTK snapshots (<= 0: none)
   std::vector<SeriesColumn> columns;
   // Called after each step; returns true to stop early (and says why in `reason`).
-  std::function<bool(const Simulation&, std::string& reason)> stop;
+  // May also change the loading (wall velocities) between phases.
+  std::function<bool(Simulation&, std::string& reason)> stop;
   // Extra per-DE fields for the VTK snapshots (e.g. damage).
   std::function<std::vector<struct VtkField>(const Simulation&)> particle_fields;
 };

@@ -23,6 +23,9 @@ std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario);
 
 // simulation.type = "free": DEs imported from CSV, walls, gravity, optional cohesive links.
 std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario);
+// simulation.type = "uniaxial" / "hydrostatic": the calibration tests (SPEC 5).
+std::unique_ptr<PreparedRun> prepare_uniaxial(const Scenario& scenario);
+std::unique_ptr<PreparedRun> prepare_hydrostatic(const Scenario& scenario);
 
 // Final DE state in the import format (SPEC 4).
 void write_final_csv(const std::string& path, const Simulation& sim);

@@ -1,0 +1,319 @@
+// Laboratory tests (SPEC 4, 5; issue 4): uniaxial compression of a cylinder
+// between rigid platens at constant strain rate, and hydrostatic compression of a
+// cube to 650 MPa mean stress and back.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/core.h>
+
+#include "analysis/link_statistics.hpp"
+#include "build/packing.hpp"
+#include "core/error.hpp"
+#include "io/vtk.hpp"
+#include "scenario/scenarios.hpp"
+
+namespace demcrete {
+
+namespace {
+
+Packing specimen_packing(const Params& p, PackingShape shape, const Vec3& size, bool quiet) {
+  PackingSpec spec;
+  spec.shape = shape;
+  spec.size_m = size;
+  spec.r_min_m = p.packing.r_min_m;
+  spec.r_max_m = p.packing.r_max_m;
+  spec.seed = static_cast<std::uint64_t>(p.simulation.seed);
+  Packing packing = cached_packing(spec, default_packing_cache());
+  if (!quiet)
+    std::printf("packing: %zu DEs, solid fraction %.4f, %.2f contacts per DE, %s in %.1f s (%s)\n", packing.centres.size(),
+                packing.solid_fraction, packing.mean_contacts, packing.from_cache ? "read from the cache" : "built",
+                packing.build_s, packing.cache_file.c_str());
+  return packing;
+}
+
+void add_concrete(Simulation& sim, const Packing& packing) {
+  sim.particles.reserve(packing.centres.size());
+  for (std::size_t k = 0; k < packing.centres.size(); ++k)
+    sim.particles.add(packing.centres[k], packing.radii[k], sim.params.concrete.density_kg_m3, Material::Concrete, false);
+}
+
+Wall platen(double z, const Vec3& normal, const Vec3& velocity, double friction_deg) {
+  Wall w;
+  w.point = Vec3(0, 0, z);
+  w.normal = normal;
+  w.velocity = velocity;
+  w.tan_friction = std::tan(deg_to_rad(friction_deg));
+  return w;
+}
+
+// Linear interpolation of y at the first crossing of x_target on an increasing run of xs.
+double secant_at_fraction(const std::vector<double>& strain, const std::vector<double>& stress, double level,
+                          double* strain_at_level) {
+  for (std::size_t k = 1; k < stress.size(); ++k)
+    if (stress[k] >= level && stress[k - 1] < level) {
+      const double f = (level - stress[k - 1]) / (stress[k] - stress[k - 1]);
+      const double e = strain[k - 1] + f * (strain[k] - strain[k - 1]);
+      if (strain_at_level) *strain_at_level = e;
+      return e > 0 ? level / e : 0.0;
+    }
+  return 0.0;
+}
+
+class UniaxialRun : public PreparedRun {
+ public:
+  explicit UniaxialRun(const Scenario& scenario) : scenario_(scenario) {
+    sim_.params = scenario.params;
+    sim_.params.simulation.cohesive = true;
+    const SpecimenParams& sp = sim_.params.specimen;
+    quiet_ = false;
+    packing_ = specimen_packing(sim_.params, PackingShape::Cylinder, Vec3(sp.diameter_m, sp.diameter_m, sp.height_m), false);
+    add_concrete(sim_, packing_);
+    double z_low = 1e300, z_high = -1e300;
+    for (std::size_t k = 0; k < packing_.centres.size(); ++k) {
+      z_low = std::min(z_low, packing_.centres[k].z() - packing_.radii[k]);
+      z_high = std::max(z_high, packing_.centres[k].z() + packing_.radii[k]);
+    }
+    height0_ = z_high - z_low;
+    area_ = 0.25 * kPi * sp.diameter_m * sp.diameter_m;
+    sim_.walls.push_back(platen(z_low, Vec3::UnitZ(), Vec3::Zero(), sp.platen_friction_deg));
+    sim_.walls.push_back(platen(z_high, -Vec3::UnitZ(), Vec3(0, 0, -sp.strain_rate_s * height0_), sp.platen_friction_deg));
+    // Lateral strain from the DEs on the lateral surface of the middle half.
+    const double outer = 0.5 * sp.diameter_m - 2.0 * sim_.params.packing.r_max_m;
+    for (std::size_t k = 0; k < packing_.centres.size(); ++k) {
+      const Vec3& x = packing_.centres[k];
+      const double rho = std::hypot(x.x(), x.y());
+      if (rho > outer && x.z() > z_low + 0.25 * height0_ && x.z() < z_high - 0.25 * height0_) {
+        surface_.push_back(static_cast<Index>(k));
+        surface_rho0_.push_back(rho);
+      }
+    }
+  }
+
+  double axial_strain() const { return (height0_ - (sim_.walls[1].point.z() - sim_.walls[0].point.z())) / height0_; }
+  double axial_stress() const { return 0.5 * (sim_.walls[1].force.z() - sim_.walls[0].force.z()) / area_; }
+  double lateral_strain() const {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < surface_.size(); ++k) {
+      const Vec3& x = sim_.particles.position[surface_[k]];
+      sum += (std::hypot(x.x(), x.y()) - surface_rho0_[k]) / surface_rho0_[k];
+    }
+    return surface_.empty() ? 0.0 : sum / surface_.size();
+  }
+
+  nlohmann::json run(const RunSettings& settings) override {
+    sim_.initialise();
+    const SpecimenParams& sp = sim_.params.specimen;
+    LoopControl control;
+    control.steps = static_cast<std::int64_t>(std::ceil(sp.max_strain / sp.strain_rate_s / sim_.dt));
+    if (sim_.params.simulation.steps > 0) control.steps = sim_.params.simulation.steps;
+    if (sim_.params.simulation.duration_s > 0) control.steps = steps_for(sim_.params.simulation, sim_.dt);
+    control.series_every = sim_.params.simulation.series_every > 0 ? sim_.params.simulation.series_every
+                                                                    : std::max<std::int64_t>(1, control.steps / 1000);
+    control.vtk_every = sim_.params.simulation.vtk_every > 0 ? sim_.params.simulation.vtk_every
+                        : sim_.params.simulation.vtk_every < 0 ? 0 : std::max<std::int64_t>(1, control.steps / 10);
+    control.columns = {
+        {"t_s", [](const Simulation& s) { return s.time; }},
+        {"axial_strain", [this](const Simulation&) { return axial_strain(); }},
+        {"axial_stress_pa", [this](const Simulation&) { return axial_stress(); }},
+        {"lateral_strain", [this](const Simulation&) { return lateral_strain(); }},
+        {"volumetric_strain", [this](const Simulation&) { return axial_strain() - 2.0 * lateral_strain(); }},
+    };
+    for (SeriesColumn& c : standard_series_columns())
+      if (c.header != "t_s") control.columns.push_back(std::move(c));
+    for (SeriesColumn& c : link_series_columns()) control.columns.push_back(std::move(c));
+    control.particle_fields = [](const Simulation& s) { return std::vector<VtkField>{{"damage", 1, damage_per_de(s)}}; };
+    control.stop = [this](Simulation& s, std::string& reason) {
+      const double strain = axial_strain(), stress = axial_stress();
+      strain_.push_back(strain);
+      stress_.push_back(stress);
+      lateral_.push_back(lateral_strain());
+      if (stress > peak_) {
+        peak_ = stress;
+        strain_at_peak_ = strain;
+      }
+      const double elastic = s.elastic_energy();
+      // Quasi-static check on the loading branch (after the first 20 % of the peak
+      // stress, before the peak): kinetic / elastic energy.
+      if (stress > 0.2 * peak_ && stress >= 0.999 * peak_ && elastic > 0.0)
+        kinetic_ratio_ = std::max(kinetic_ratio_, s.kinetic_energy() / elastic);
+      if (strain > 1.05 * strain_at_peak_ && stress < s.params.specimen.stop_stress_ratio * peak_) {
+        reason = fmt::format("past the peak, stress below {} of it", s.params.specimen.stop_stress_ratio);
+        return true;
+      }
+      if (strain >= s.params.specimen.max_strain) {
+        reason = "specimen.max_strain reached";
+        return true;
+      }
+      return false;
+    };
+    const LoopResult loop = run_loop(sim_, control, settings);
+    write_final_csv((std::filesystem::path(settings.out_dir) / "final.csv").string(), sim_);
+    nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, "uniaxial");
+    double strain_40 = 0.0;
+    const double young = secant_at_fraction(strain_, stress_, 0.4 * peak_, &strain_40);
+    double lateral_40 = 0.0;
+    for (std::size_t k = 1; k < strain_.size(); ++k)
+      if (strain_[k] >= strain_40) {
+        lateral_40 = lateral_[k];
+        break;
+      }
+    j["peak_stress_pa"] = peak_;
+    j["young_modulus_pa"] = young;
+    j["poisson_ratio"] = strain_40 > 0 ? lateral_40 / strain_40 : 0.0;
+    j["strain_at_peak"] = strain_at_peak_;
+    j["kinetic_to_elastic_energy_max"] = kinetic_ratio_;
+    j["specimen"] = {{"diameter_m", sp.diameter_m}, {"height_m", height0_}, {"strain_rate_s", sp.strain_rate_s}};
+    j["packing"] = {{"solid_fraction", packing_.solid_fraction}, {"mean_contacts_per_de", packing_.mean_contacts},
+                    {"r_min_m", sim_.params.packing.r_min_m}, {"r_max_m", sim_.params.packing.r_max_m}};
+    if (!settings.quiet) {
+      std::fputs(performance_report(sim_, loop).c_str(), stdout);
+      std::printf("uniaxial: f_c %.2f MPa at strain %.3f %%, E %.2f GPa, nu %.3f, max kinetic/elastic %.3g\n", peak_ / 1e6,
+                  100 * strain_at_peak_, young / 1e9, j["poisson_ratio"].get<double>(), kinetic_ratio_);
+    }
+    return j;
+  }
+
+ private:
+  Scenario scenario_;
+  Simulation sim_;
+  Packing packing_;
+  bool quiet_;
+  double height0_ = 0, area_ = 0;
+  std::vector<Index> surface_;
+  std::vector<double> surface_rho0_;
+  std::vector<double> strain_, stress_, lateral_;
+  double peak_ = 0, strain_at_peak_ = 0, kinetic_ratio_ = 0;
+};
+
+// Hydrostatic compression: the six faces of the cube pushed inwards at the same
+// strain rate (an isotropic strain path, the equivalent of servo-controlled walls
+// for an isotropic specimen: the three wall stresses are reported to show it stays
+// hydrostatic), reversed when the mean stress reaches the target, until it is
+// back to zero.
+class HydrostaticRun : public PreparedRun {
+ public:
+  explicit HydrostaticRun(const Scenario& scenario) : scenario_(scenario) {
+    sim_.params = scenario.params;
+    sim_.params.simulation.cohesive = true;
+    const double a = sim_.params.specimen.edge_m;
+    packing_ = specimen_packing(sim_.params, PackingShape::Box, Vec3(a, a, a), false);
+    add_concrete(sim_, packing_);
+    edge0_ = a;
+    for (int d = 0; d < 3; ++d) {
+      Wall low, high;
+      low.point = Vec3::Zero();
+      low.normal = Vec3::Unit(d);
+      high.point = Vec3::Constant(a);
+      high.normal = -Vec3::Unit(d);
+      sim_.walls.push_back(low);
+      sim_.walls.push_back(high);
+    }
+    set_wall_speed(+1.0);
+  }
+
+  void set_wall_speed(double sign) {
+    const double speed = 0.5 * sim_.params.specimen.strain_rate_s * edge0_ * sign;
+    for (Wall& w : sim_.walls) w.velocity = w.normal * speed;  // inwards when loading
+  }
+  double length(int d) const { return sim_.walls[2 * d + 1].point[d] - sim_.walls[2 * d].point[d]; }
+  double wall_stress(int d) const {
+    const double area = length((d + 1) % 3) * length((d + 2) % 3);
+    return 0.5 * (sim_.walls[2 * d].force.dot(-sim_.walls[2 * d].normal) + sim_.walls[2 * d + 1].force.dot(-sim_.walls[2 * d + 1].normal)) / area;
+  }
+  double mean_stress() const { return (wall_stress(0) + wall_stress(1) + wall_stress(2)) / 3.0; }
+  double volumetric_strain() const { return 1.0 - length(0) * length(1) * length(2) / (edge0_ * edge0_ * edge0_); }
+
+  nlohmann::json run(const RunSettings& settings) override {
+    sim_.initialise();
+    const SpecimenParams& sp = sim_.params.specimen;
+    LoopControl control;
+    // Loading and unloading, each at most max_strain per axis.
+    control.steps = static_cast<std::int64_t>(std::ceil(2.0 * sp.max_strain / sp.strain_rate_s / sim_.dt));
+    if (sim_.params.simulation.steps > 0) control.steps = sim_.params.simulation.steps;
+    control.series_every = sim_.params.simulation.series_every > 0 ? sim_.params.simulation.series_every
+                                                                    : std::max<std::int64_t>(1, control.steps / 1000);
+    control.vtk_every = sim_.params.simulation.vtk_every > 0 ? sim_.params.simulation.vtk_every
+                        : sim_.params.simulation.vtk_every < 0 ? 0 : std::max<std::int64_t>(1, control.steps / 10);
+    control.columns = {
+        {"t_s", [](const Simulation& s) { return s.time; }},
+        {"mean_stress_pa", [this](const Simulation&) { return mean_stress(); }},
+        {"volumetric_strain", [this](const Simulation&) { return volumetric_strain(); }},
+        {"stress_x_pa", [this](const Simulation&) { return wall_stress(0); }},
+        {"stress_y_pa", [this](const Simulation&) { return wall_stress(1); }},
+        {"stress_z_pa", [this](const Simulation&) { return wall_stress(2); }},
+    };
+    for (SeriesColumn& c : standard_series_columns())
+      if (c.header != "t_s") control.columns.push_back(std::move(c));
+    for (SeriesColumn& c : link_series_columns()) control.columns.push_back(std::move(c));
+    control.particle_fields = [](const Simulation& s) { return std::vector<VtkField>{{"damage", 1, damage_per_de(s)}}; };
+    control.stop = [this](Simulation& s, std::string& reason) {
+      const double p = mean_stress(), ev = volumetric_strain();
+      if (!unloading_) {
+        if (p > max_stress_) {
+          max_stress_ = p;
+          strain_at_max_ = ev;
+          deviator_at_max_ = std::max({std::fabs(wall_stress(0) - p), std::fabs(wall_stress(1) - p), std::fabs(wall_stress(2) - p)});
+        }
+        curve_strain_.push_back(ev);
+        curve_stress_.push_back(p);
+        if (p >= s.params.specimen.max_mean_stress_pa || ev >= 3.0 * s.params.specimen.max_strain) {
+          unloading_ = true;
+          set_wall_speed(-1.0);
+        }
+        return false;
+      }
+      if (p <= 0.002 * max_stress_) {
+        reason = "unloaded";
+        permanent_ = ev;
+        return true;
+      }
+      return false;
+    };
+    const LoopResult loop = run_loop(sim_, control, settings);
+    if (permanent_ < 0) permanent_ = volumetric_strain();
+    write_final_csv((std::filesystem::path(settings.out_dir) / "final.csv").string(), sim_);
+    nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, "hydrostatic");
+    j["max_mean_stress_pa"] = max_stress_;
+    j["volumetric_strain_at_max"] = strain_at_max_;
+    j["permanent_volumetric_strain"] = permanent_;
+    j["deviatoric_stress_at_max_pa"] = deviator_at_max_;
+    // Tangent bulk moduli along the loading curve (dp/d eps_v over tenths of the
+    // stress range): elastic, softest (compaction), last (stiffening).
+    std::vector<double> moduli;
+    for (int tenth = 0; tenth < 10; ++tenth) {
+      const double lo = max_stress_ * tenth / 10.0, hi = max_stress_ * (tenth + 1) / 10.0;
+      double e_lo = -1, e_hi = -1;
+      for (std::size_t k = 0; k < curve_stress_.size(); ++k) {
+        if (e_lo < 0 && curve_stress_[k] >= lo) e_lo = curve_strain_[k];
+        if (e_hi < 0 && curve_stress_[k] >= hi) e_hi = curve_strain_[k];
+      }
+      moduli.push_back(e_hi > e_lo && e_lo >= 0 ? (hi - lo) / (e_hi - e_lo) : 0.0);
+    }
+    j["tangent_bulk_modulus_by_tenth_pa"] = moduli;
+    j["packing"] = {{"solid_fraction", packing_.solid_fraction}, {"mean_contacts_per_de", packing_.mean_contacts}};
+    if (!settings.quiet) {
+      std::fputs(performance_report(sim_, loop).c_str(), stdout);
+      std::printf("hydrostatic: max mean stress %.1f MPa at volumetric strain %.3f %%, permanent %.3f %%\n", max_stress_ / 1e6,
+                  100 * strain_at_max_, 100 * permanent_);
+    }
+    return j;
+  }
+
+ private:
+  Scenario scenario_;
+  Simulation sim_;
+  Packing packing_;
+  double edge0_ = 0;
+  bool unloading_ = false;
+  double max_stress_ = 0, strain_at_max_ = 0, permanent_ = -1, deviator_at_max_ = 0;
+  std::vector<double> curve_strain_, curve_stress_;
+};
+
+}  // namespace
+
+std::unique_ptr<PreparedRun> prepare_uniaxial(const Scenario& scenario) { return std::make_unique<UniaxialRun>(scenario); }
+std::unique_ptr<PreparedRun> prepare_hydrostatic(const Scenario& scenario) {
+  return std::make_unique<HydrostaticRun>(scenario);
+}
+
+}  // namespace demcrete
