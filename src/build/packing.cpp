@@ -1,6 +1,7 @@
 #include "build/packing.hpp"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -255,7 +256,7 @@ Packing cached_packing(const PackingSpec& spec, const std::string& cache_dir) {
   for (std::size_t p = 0; p < out.centres.size(); ++p)
     records.push_back({out.centres[p], out.radii[p], Vec3::Zero(), Material::Concrete, false});
   // Written under a temporary name, then renamed: a cache file is always whole.
-  const fs::path tmp = file.string() + ".tmp";
+  const fs::path tmp = file.string() + "." + std::to_string(::getpid()) + ".tmp";  // several runs may build at once
   write_particles_csv(tmp.string(), records);
   fs::rename(tmp, file, ec);
   out.cache_file = file.string();

@@ -16,19 +16,20 @@ namespace demcrete {
 
 namespace {
 
-Packing specimen_packing(const Params& p, PackingShape shape, const Vec3& size, bool quiet) {
+Packing specimen_packing(const Params& p, PackingShape shape, const Vec3& size) {
   PackingSpec spec;
   spec.shape = shape;
   spec.size_m = size;
   spec.r_min_m = p.packing.r_min_m;
   spec.r_max_m = p.packing.r_max_m;
   spec.seed = static_cast<std::uint64_t>(p.simulation.seed);
-  Packing packing = cached_packing(spec, default_packing_cache());
-  if (!quiet)
-    std::printf("packing: %zu DEs, solid fraction %.4f, %.2f contacts per DE, %s in %.1f s (%s)\n", packing.centres.size(),
-                packing.solid_fraction, packing.mean_contacts, packing.from_cache ? "read from the cache" : "built",
-                packing.build_s, packing.cache_file.c_str());
-  return packing;
+  return cached_packing(spec, default_packing_cache());
+}
+
+void print_packing(const Packing& packing) {
+  std::printf("packing: %zu DEs, solid fraction %.4f, %.2f contacts per DE, %s in %.1f s (%s)\n", packing.centres.size(),
+              packing.solid_fraction, packing.mean_contacts, packing.from_cache ? "read from the cache" : "built",
+              packing.build_s, packing.cache_file.c_str());
 }
 
 void add_concrete(Simulation& sim, const Packing& packing) {
@@ -65,8 +66,7 @@ class UniaxialRun : public PreparedRun {
     sim_.params = scenario.params;
     sim_.params.simulation.cohesive = true;
     const SpecimenParams& sp = sim_.params.specimen;
-    quiet_ = false;
-    packing_ = specimen_packing(sim_.params, PackingShape::Cylinder, Vec3(sp.diameter_m, sp.diameter_m, sp.height_m), false);
+    packing_ = specimen_packing(sim_.params, PackingShape::Cylinder, Vec3(sp.diameter_m, sp.diameter_m, sp.height_m));
     add_concrete(sim_, packing_);
     double z_low = 1e300, z_high = -1e300;
     for (std::size_t k = 0; k < packing_.centres.size(); ++k) {
@@ -101,6 +101,7 @@ class UniaxialRun : public PreparedRun {
   }
 
   nlohmann::json run(const RunSettings& settings) override {
+    if (!settings.quiet) print_packing(packing_);
     sim_.initialise();
     const SpecimenParams& sp = sim_.params.specimen;
     LoopControl control;
@@ -131,11 +132,8 @@ class UniaxialRun : public PreparedRun {
         peak_ = stress;
         strain_at_peak_ = strain;
       }
-      const double elastic = s.elastic_energy();
-      // Quasi-static check on the loading branch (after the first 20 % of the peak
-      // stress, before the peak): kinetic / elastic energy.
-      if (stress > 0.2 * peak_ && stress >= 0.999 * peak_ && elastic > 0.0)
-        kinetic_ratio_ = std::max(kinetic_ratio_, s.kinetic_energy() / elastic);
+      kinetic_.push_back(s.kinetic_energy());
+      elastic_.push_back(s.elastic_energy());
       if (strain > 1.05 * strain_at_peak_ && stress < s.params.specimen.stop_stress_ratio * peak_) {
         reason = fmt::format("past the peak, stress below {} of it", s.params.specimen.stop_stress_ratio);
         return true;
@@ -149,6 +147,10 @@ class UniaxialRun : public PreparedRun {
     const LoopResult loop = run_loop(sim_, control, settings);
     write_final_csv((std::filesystem::path(settings.out_dir) / "final.csv").string(), sim_);
     nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, "uniaxial");
+    // Quasi-static check on the loading branch, from half the peak stress to the
+    // peak (the start-up wave of the platen has passed): kinetic / elastic energy.
+    for (std::size_t k = 0; k < stress_.size() && strain_[k] <= strain_at_peak_; ++k)
+      if (stress_[k] >= 0.5 * peak_ && elastic_[k] > 0.0) kinetic_ratio_ = std::max(kinetic_ratio_, kinetic_[k] / elastic_[k]);
     double strain_40 = 0.0;
     const double young = secant_at_fraction(strain_, stress_, 0.4 * peak_, &strain_40);
     double lateral_40 = 0.0;
@@ -177,11 +179,10 @@ class UniaxialRun : public PreparedRun {
   Scenario scenario_;
   Simulation sim_;
   Packing packing_;
-  bool quiet_;
   double height0_ = 0, area_ = 0;
   std::vector<Index> surface_;
   std::vector<double> surface_rho0_;
-  std::vector<double> strain_, stress_, lateral_;
+  std::vector<double> strain_, stress_, lateral_, kinetic_, elastic_;
   double peak_ = 0, strain_at_peak_ = 0, kinetic_ratio_ = 0;
 };
 
@@ -196,7 +197,7 @@ class HydrostaticRun : public PreparedRun {
     sim_.params = scenario.params;
     sim_.params.simulation.cohesive = true;
     const double a = sim_.params.specimen.edge_m;
-    packing_ = specimen_packing(sim_.params, PackingShape::Box, Vec3(a, a, a), false);
+    packing_ = specimen_packing(sim_.params, PackingShape::Box, Vec3(a, a, a));
     add_concrete(sim_, packing_);
     edge0_ = a;
     for (int d = 0; d < 3; ++d) {
@@ -224,6 +225,7 @@ class HydrostaticRun : public PreparedRun {
   double volumetric_strain() const { return 1.0 - length(0) * length(1) * length(2) / (edge0_ * edge0_ * edge0_); }
 
   nlohmann::json run(const RunSettings& settings) override {
+    if (!settings.quiet) print_packing(packing_);
     sim_.initialise();
     const SpecimenParams& sp = sim_.params.specimen;
     LoopControl control;

@@ -1,0 +1,38 @@
+# Fast versions of the calibration tests (issue 4): small, coarse specimens with the
+# calibrated defaults. The uniaxial peak and modulus land in a band around the
+# calibrated values of docs/calibration.md (coarse, short specimens differ from the
+# full-size ones: see there); the hydrostatic curve passes its three stages in order.
+source "$(dirname "$0")/common.sh"
+export DEMCRETE_CACHE="$WORK/cache"
+"$DEMCRETE" run "$SRC/examples/uniaxial.toml" --out "$WORK/uni" --quiet --set simulation.vtk_every=-1 \
+  --set specimen.diameter_m=0.08 --set specimen.height_m=0.16 --set simulation.dt_safety=0.4
+"$DEMCRETE" run "$SRC/examples/hydrostatic.toml" --out "$WORK/hyd" --quiet --set simulation.vtk_every=-1 \
+  --set packing.r_min_m=0.00265 --set packing.r_max_m=0.0106 --set specimen.strain_rate_s=20 --set simulation.dt_safety=0.4
+# The packing was cached: a second run reads it back.
+"$DEMCRETE" run "$SRC/examples/uniaxial.toml" --out "$WORK/uni2" --set simulation.vtk_every=-1 \
+  --set specimen.diameter_m=0.08 --set specimen.height_m=0.16 --set simulation.steps=10 | grep -q "read from the cache" \
+  || fail "the packing cache was not reused"
+python3 - "$WORK/uni/summary.json" "$WORK/hyd/summary.json" <<'PY'
+import json, sys
+uni, hyd = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+failures = []
+def check(ok, what):
+    if not ok: failures.append(what)
+check("past the peak" in uni.get("stop_reason", ""), f"uniaxial ran past its peak: {uni.get('stop_reason')}")
+check(30e6 <= uni["peak_stress_pa"] <= 50e6, f"f_c {uni['peak_stress_pa']/1e6:.1f} MPa in [30, 50]")
+check(24e9 <= uni["young_modulus_pa"] <= 40e9, f"E {uni['young_modulus_pa']/1e9:.1f} GPa in [24, 40]")
+check(0.05 <= uni["poisson_ratio"] <= 0.35, f"nu {uni['poisson_ratio']:.3f} in [0.05, 0.35]")
+check(0 < uni["strain_at_peak"] < 0.01, "strain at peak")
+check(abs(uni["energy_balance_error_max_abs"]) < 0.02, f"uniaxial energy balance {uni['energy_balance_error_max_abs']:.3g}")
+k = hyd["tangent_bulk_modulus_by_tenth_pa"]
+soft = min(range(len(k)), key=lambda i: k[i])
+check(0 < soft < len(k) - 1, f"the softest stage is in the middle: tangent moduli {k}")
+check(k[0] > 1.5 * k[soft], f"elastic stage stiffer than compaction: {k}")
+check(k[-1] > 2.0 * k[soft], f"stiffening after compaction: {k}")
+check(hyd["max_mean_stress_pa"] >= 0.99 * 650e6, f"reached 650 MPa: {hyd['max_mean_stress_pa']/1e6:.0f}")
+check(0 < hyd["permanent_volumetric_strain"] < hyd["volumetric_strain_at_max"], "permanent strain below the maximum")
+check(hyd["deviatoric_stress_at_max_pa"] < 0.05 * hyd["max_mean_stress_pa"], "hydrostatic: the stress stays isotropic")
+for f in failures: print("FAIL:", f)
+print(f"{1 if not failures else 0} passed, {1 if failures else 0} failed")
+sys.exit(1 if failures else 0)
+PY

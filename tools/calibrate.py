@@ -1,0 +1,113 @@
+#!/usr/bin/python3
+"""Calibrates the open local parameters (issue 4, SPEC 5 targets) by running the
+uniaxial and hydrostatic tests with demcrete and adjusting one parameter per target:
+
+  Young's modulus E (30-35 GPa)     <- concrete.interaction_range (lambda: links per DE)
+  strength f_c (40 MPa)             <- concrete.moment_limit (eta)
+  Poisson's ratio (0.15-0.25)       <- concrete.ks_over_kn
+  eps_v at 650 MPa (8-10 %)         <- concrete.eps_c2
+
+Each update is a secant step in log-log space on the latest two runs (a default
+slope before that), parameters kept in their ranges. Writes, into --out:
+calibrated.toml (the parameter set), report.md (every iteration and the final
+figures), and the run folders (plots in each).
+
+usage: tools/calibrate.py [--out DIR] [--iterations N] [--threads N] [--set KEY=VALUE]...
+"""
+import argparse, json, math, os, subprocess, sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+DEMCRETE = os.environ.get("DEMCRETE", os.path.join(ROOT, "build", "app", "demcrete"))
+
+# parameter, its range, the target quantity, the target value, default log slope d ln(q)/d ln(p)
+KNOBS = [
+    ("concrete.interaction_range", (1.0, 2.5), "young_modulus_pa", 32.5e9, 1.6),
+    ("concrete.moment_limit", (0.0, 5.0), "peak_stress_pa", 40e6, 0.15),
+    ("concrete.ks_over_kn", (0.02, 1.0), "poisson_ratio", 0.20, -0.6),
+    ("concrete.eps_c2", (0.002, 0.2), "volumetric_strain_650", 0.09, 0.4),
+]
+
+
+def run(kind, out, sets, threads):
+    example = os.path.join(ROOT, "examples", f"{kind}.toml")
+    args = [DEMCRETE, "run", example, "--out", out, "--quiet", "--threads", str(threads), "--set", "simulation.vtk_every=-1"]
+    for k, v in sets.items():
+        args += ["--set", f"{k}={v}"]
+    subprocess.run(args, check=True)
+    s = json.load(open(os.path.join(out, "summary.json")))
+    if kind == "hydrostatic":
+        # eps_v where the loading curve crosses 650 MPa (or the last point when it does not reach it)
+        import csv
+        rows = list(csv.DictReader(open(os.path.join(out, "series.csv"))))
+        ev = None
+        for a, b in zip(rows, rows[1:]):
+            pa, pb = float(a["mean_stress_pa"]), float(b["mean_stress_pa"])
+            if pa < 650e6 <= pb:
+                ea, eb = float(a["volumetric_strain"]), float(b["volumetric_strain"])
+                ev = ea + (650e6 - pa) / (pb - pa) * (eb - ea)
+                break
+        if ev is None:  # extrapolate with the final tangent
+            ev = s["volumetric_strain_at_max"] * 650e6 / max(s["max_mean_stress_pa"], 1.0)
+        s["volumetric_strain_650"] = ev
+    return s
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default=os.path.join("out", "calibration"))
+    ap.add_argument("--iterations", type=int, default=6)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--set", action="append", default=[])
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    params = {"concrete.interaction_range": 1.6, "concrete.moment_limit": 0.5, "concrete.ks_over_kn": 0.2,
+              "concrete.eps_c2": 0.05}
+    for kv in a.set:
+        k, v = kv.split("=", 1)
+        params[k] = float(v)
+    history = []
+    lines = ["# Calibration runs", "", "| it | " + " | ".join(k for k, *_ in KNOBS) +
+             " | E (GPa) | f_c (MPa) | nu | eps_v at 650 MPa (%) |", "|" + "---|" * (len(KNOBS) + 5)]
+    for it in range(a.iterations):
+        uni = run("uniaxial", os.path.join(a.out, f"uniaxial-{it}"), params, a.threads)
+        hyd = run("hydrostatic", os.path.join(a.out, f"hydrostatic-{it}"), params, a.threads)
+        measured = dict(uni)
+        measured["volumetric_strain_650"] = hyd["volumetric_strain_650"]
+        history.append((dict(params), measured))
+        lines.append(f"| {it} | " + " | ".join(f"{params[k]:.4g}" for k, *_ in KNOBS) +
+                     f" | {uni['young_modulus_pa']/1e9:.1f} | {uni['peak_stress_pa']/1e6:.1f} | {uni['poisson_ratio']:.3f} |"
+                     f" {100*hyd['volumetric_strain_650']:.2f} |")
+        print(lines[-1], flush=True)
+        done = (30e9 <= uni["young_modulus_pa"] <= 35e9 and abs(uni["peak_stress_pa"] / 40e6 - 1) <= 0.05 and
+                0.15 <= uni["poisson_ratio"] <= 0.25 and 0.08 <= hyd["volumetric_strain_650"] <= 0.10)
+        if done:
+            break
+        new = dict(params)
+        for key, (lo, hi), quantity, target, slope in KNOBS:
+            q = measured[quantity]
+            if q <= 0:
+                continue
+            if len(history) >= 2:  # secant slope from the last two runs, when the parameter moved
+                (p0, m0), (p1, m1) = history[-2], history[-1]
+                if p0[key] != p1[key] and m0[quantity] > 0 and m1[quantity] > 0 and m0[quantity] != m1[quantity]:
+                    s = math.log(m1[quantity] / m0[quantity]) / math.log(p1[key] / p0[key])
+                    if abs(s) > 0.02 and (s > 0) == (slope > 0):
+                        slope = s
+            value = params[key] * math.exp(math.log(target / q) / slope)
+            value = params[key] * min(max(value / params[key], 0.6), 1.6)  # bounded steps
+            new[key] = min(max(value, lo), hi)
+        params = new
+    with open(os.path.join(a.out, "calibrated.toml"), "w") as f:
+        f.write("# calibrated by tools/calibrate.py\n[concrete]\n")
+        best_params, best = history[-1]
+        for k, v in best_params.items():
+            f.write(f"{k.split('.', 1)[1]} = {v:.6g}\n")
+    lines += ["", "Final: E = %.1f GPa, f_c = %.1f MPa, nu = %.3f, eps_v(650 MPa) = %.2f %%" %
+              (best["young_modulus_pa"] / 1e9, best["peak_stress_pa"] / 1e6, best["poisson_ratio"],
+               100 * best["volumetric_strain_650"])]
+    open(os.path.join(a.out, "report.md"), "w").write("\n".join(lines) + "\n")
+    print(lines[-1])
+
+
+if __name__ == "__main__":
+    main()
