@@ -26,6 +26,7 @@ struct RunOptions {
   std::vector<std::string> sets;
   int threads = 0;
   bool quiet = false;
+  bool keys = false;
 };
 
 bool empty_or_missing(const fs::path& p) {
@@ -69,6 +70,10 @@ void make_plots(const fs::path& out, bool quiet) {
 }
 
 int run(const RunOptions& o) {
+  if (o.keys) {
+    std::fputs(describe_parameters().c_str(), stdout);
+    return 0;
+  }
   try {
     const Scenario scenario = o.scenario.empty()
                                   ? load_scenario_text(default_scenario_toml(), default_scenario_label(), ".", o.sets)
@@ -109,6 +114,7 @@ void add_run_command(CLI::App& app, int& status) {
   cmd->add_option("--threads", options->threads, "OpenMP threads (default: simulation.threads, else all cores)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--quiet", options->quiet, "No progress line, no end-of-run report");
+  cmd->add_flag("--keys", options->keys, "List every scenario key with its type, default and range, and exit");
   cmd->callback([options, &status]() { status = run(*options); });
 }
 

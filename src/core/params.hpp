@@ -1,6 +1,6 @@
-// Every model and run parameter, under the SPEC 3.8 names. Defaults marked
-// "provisional" are to be replaced by the calibration (issue 4); each default
-// and its reason is in docs/model.md.
+// Every model and run parameter, under the SPEC 3.8 names. The calibrated
+// defaults come from docs/calibration.md; each default and its reason is in
+// docs/model.md.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -17,19 +17,19 @@ struct ConcreteParams {            // [concrete]
   ConcreteLaw law = ConcreteLaw::Hardening;
   double density_kg_m3 = 2400.0;
   double young_pa = 30e9;          // local E: K_n = E * R_avg
-  double ks_over_kn = 0.2;         // provisional
+  double ks_over_kn = 0.09;        // calibrated: Poisson's ratio (docs/calibration.md)
   double cohesion_pa = 4e6;        // C
   double friction_deg = 30.0;      // phi
   double softening = 5.0;          // zeta
   double tension_ratio = 0.1;      // gamma_t
   double zeta1 = 10.0;
   double zeta2 = 0.4;
-  double sigma_c1_pa = 30e6;       // provisional
-  double eps_c2 = 0.05;            // provisional
-  double unload_ratio = 2.0;       // kappa_u, provisional
-  double rolling_stiffness = 1.0;  // beta_r, provisional
-  double moment_limit = 0.1;       // eta, provisional
-  double interaction_range = 1.2;  // lambda, provisional
+  double sigma_c1_pa = 30e6;       // calibrated: start of compaction in the hydrostatic test
+  double eps_c2 = 0.02;            // calibrated: 650 MPa at eps_v 8-10 %
+  double unload_ratio = 2.0;       // kappa_u: not calibrated (no unloading data), docs/calibration.md
+  double rolling_stiffness = 2.0;  // beta_r, calibrated with eta: f_c
+  double moment_limit = 1.0;       // eta, calibrated with beta_r: f_c
+  double interaction_range = 1.65; // lambda, calibrated: Young's modulus (15.8 links per DE)
   bool shear_breaks_link = true;
 };
 
