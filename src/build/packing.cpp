@@ -175,9 +175,9 @@ Packing build_packing(const PackingSpec& spec) {
       std::fill(v.begin(), v.end(), Vec3::Zero());
     }
   }
-  (void)removed;
 
   Packing out;
+  out.removed_at_jamming = removed;
   const double cylinder_radius = 0.5 * spec.size_m.x();
   const Vec3 axis_centre(cylinder_radius, cylinder_radius, 0.0);
   double volume = 0.0;

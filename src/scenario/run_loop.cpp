@@ -105,6 +105,7 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
       series << (c ? "," : "") << cell;
     }
     series << "\n";
+    series.flush();  // a long run's series can be followed while it runs
     const double error = sim.energy_snapshot().balance_error();
     result.max_abs_balance_error = std::max(result.max_abs_balance_error, std::fabs(error));
     result.final_balance_error = error;
@@ -188,7 +189,6 @@ nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, c
 
 std::string performance_report(const Simulation& sim, const LoopResult& loop) {
   const double n = static_cast<double>(sim.particles.size());
-  const double total = sim.timers.total();
   std::string r;
   r += fmt::format("Performance: {:.4g} steps/s, {:.4g} DE-steps/s, {} DEs, {} steps in {:.3f} s on {} threads\n",
                    loop.wall_s > 0 ? loop.steps / loop.wall_s : 0.0, loop.wall_s > 0 ? n * loop.steps / loop.wall_s : 0.0,
@@ -205,7 +205,6 @@ std::string performance_report(const Simulation& sim, const LoopResult& loop) {
     const double s = phase == Phase::Other ? std::max(0.0, other) : sim.timers.seconds[p];
     r += fmt::format("{:<10} | {:>10.4f} | {:>6.2f}\n", PhaseTimers::name(phase), s, loop.wall_s > 0 ? 100.0 * s / loop.wall_s : 0.0);
   }
-  (void)total;
   return r;
 }
 

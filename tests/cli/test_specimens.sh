@@ -1,11 +1,12 @@
-# Fast versions of the calibration tests (issue 4): small, coarse specimens with the
-# calibrated defaults. The uniaxial peak and modulus land in a band around the
-# calibrated values of docs/calibration.md (coarse, short specimens differ from the
-# full-size ones: see there); the hydrostatic curve passes its three stages in order.
+# Fast versions of the calibration tests (issue 4) with the calibrated defaults: the
+# calibration cylinder loaded 4 times faster, whose peak and modulus land in a band
+# around the calibrated values of docs/calibration.md (f_c 38.5 MPa, E 32.8 GPa; a
+# 8 x 16 cm cylinder of the same DEs is far softer, 7.5 GPa: most of its DEs lie on
+# the surface); and a coarse hydrostatic cube whose curve passes its three stages in order.
 source "$(dirname "$0")/common.sh"
 export DEMCRETE_CACHE="$WORK/cache"
 "$DEMCRETE" run "$SRC/examples/uniaxial.toml" --out "$WORK/uni" --quiet --set simulation.vtk_every=-1 \
-  --set specimen.diameter_m=0.08 --set specimen.height_m=0.16 --set simulation.dt_safety=0.4
+  --set specimen.strain_rate_s=2 --set simulation.dt_safety=0.5
 "$DEMCRETE" run "$SRC/examples/hydrostatic.toml" --out "$WORK/hyd" --quiet --set simulation.vtk_every=-1 \
   --set packing.r_min_m=0.00265 --set packing.r_max_m=0.0106 --set specimen.strain_rate_s=20 --set simulation.dt_safety=0.4
 # The packing was cached: a second run reads it back.
@@ -19,9 +20,9 @@ failures = []
 def check(ok, what):
     if not ok: failures.append(what)
 check("past the peak" in uni.get("stop_reason", ""), f"uniaxial ran past its peak: {uni.get('stop_reason')}")
-check(30e6 <= uni["peak_stress_pa"] <= 50e6, f"f_c {uni['peak_stress_pa']/1e6:.1f} MPa in [30, 50]")
-check(24e9 <= uni["young_modulus_pa"] <= 40e9, f"E {uni['young_modulus_pa']/1e9:.1f} GPa in [24, 40]")
-check(0.05 <= uni["poisson_ratio"] <= 0.35, f"nu {uni['poisson_ratio']:.3f} in [0.05, 0.35]")
+check(33e6 <= uni["peak_stress_pa"] <= 45e6, f"f_c {uni['peak_stress_pa']/1e6:.1f} MPa in [33, 45]")
+check(28e9 <= uni["young_modulus_pa"] <= 38e9, f"E {uni['young_modulus_pa']/1e9:.1f} GPa in [28, 38]")
+check(0.10 <= uni["poisson_ratio"] <= 0.22, f"nu {uni['poisson_ratio']:.3f} in [0.10, 0.22]")
 check(0 < uni["strain_at_peak"] < 0.01, "strain at peak")
 check(abs(uni["energy_balance_error_max_abs"]) < 0.02, f"uniaxial energy balance {uni['energy_balance_error_max_abs']:.3g}")
 k = hyd["tangent_bulk_modulus_by_tenth_pa"]
