@@ -55,18 +55,8 @@ class FreeRun : public PreparedRun {
   nlohmann::json run(const RunSettings& settings) override {
     sim_.initialise();
     const SimulationParams& sp = sim_.params.simulation;
-    LoopControl control;
-    control.steps = steps_for(sp, sim_.dt);
-    control.series_every = sp.series_every > 0 ? sp.series_every : std::max<std::int64_t>(1, control.steps / 500);
-    control.vtk_every = sp.vtk_every > 0 ? sp.vtk_every : sp.vtk_every < 0 ? 0 : std::max<std::int64_t>(1, control.steps / 20);
-    control.columns = standard_series_columns();
-    if (sim_.initial_link_count() > 0) {
-      const std::vector<SeriesColumn> links = link_series_columns();
-      control.columns.insert(control.columns.end(), links.begin(), links.end());
-      control.particle_fields = [](const Simulation& s) {
-        return std::vector<VtkField>{{"damage", 1, damage_per_de(s)}};
-      };
-    }
+    LoopControl control = loop_control(sp, sim_.dt, steps_for(sp, sim_.dt), 500, 20);
+    add_standard_outputs(control, sim_.initial_link_count() > 0);
     for (std::size_t w = 0; w < sim_.walls.size(); ++w)
       for (int a = 0; a < 3; ++a)
         control.columns.push_back({fmt::format("wall{}_force_{}_n", w, "xyz"[a]),

@@ -69,6 +69,26 @@ std::vector<SeriesColumn> link_series_columns() {
   };
 }
 
+LoopControl loop_control(const SimulationParams& p, double dt, std::int64_t steps, std::int64_t rows,
+                         std::int64_t snapshots) {
+  LoopControl c;
+  c.steps = steps;
+  if (p.steps > 0 || p.duration_s > 0.0) c.steps = steps_for(p, dt);
+  c.series_every = p.series_every > 0 ? p.series_every : std::max<std::int64_t>(1, c.steps / rows);
+  c.vtk_every = p.vtk_every > 0 ? p.vtk_every : p.vtk_every < 0 ? 0 : std::max<std::int64_t>(1, c.steps / snapshots);
+  return c;
+}
+
+void add_standard_outputs(LoopControl& control, bool with_links) {
+  bool has_time = false;
+  for (const SeriesColumn& c : control.columns) has_time = has_time || c.header == "t_s";
+  for (SeriesColumn& c : standard_series_columns())
+    if (!(has_time && c.header == "t_s")) control.columns.push_back(std::move(c));
+  if (!with_links) return;
+  for (SeriesColumn& c : link_series_columns()) control.columns.push_back(std::move(c));
+  control.particle_fields = [](const Simulation& s) { return std::vector<VtkField>{{"damage", 1, damage_per_de(s)}}; };
+}
+
 std::int64_t steps_for(const SimulationParams& p, double dt) {
   if (p.steps > 0) return p.steps;
   return static_cast<std::int64_t>(std::ceil(p.duration_s / dt - 1e-9));

@@ -47,6 +47,16 @@ struct LoopResult {
   std::string stop_reason;  // empty when all steps ran
 };
 
+// A loop of `steps` steps (overridden by simulation.steps or duration_s when
+// given) with simulation.series_every / vtk_every, or by default about
+// `rows` series rows and `snapshots` VTK snapshots (vtk_every < 0: none).
+LoopControl loop_control(const SimulationParams& p, double dt, std::int64_t steps, std::int64_t rows,
+                         std::int64_t snapshots);
+
+// Appends the energy columns (all but t_s), the link-state fractions and the DE
+// damage field of a run with cohesive links.
+void add_standard_outputs(LoopControl& control, bool with_links);
+
 // Runs the loop, writing series.csv, vtk/ and the .pvd index into settings.out_dir.
 LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettings& settings);
 

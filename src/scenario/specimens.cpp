@@ -104,14 +104,8 @@ class UniaxialRun : public PreparedRun {
     if (!settings.quiet) print_packing(packing_);
     sim_.initialise();
     const SpecimenParams& sp = sim_.params.specimen;
-    LoopControl control;
-    control.steps = static_cast<std::int64_t>(std::ceil(sp.max_strain / sp.strain_rate_s / sim_.dt));
-    if (sim_.params.simulation.steps > 0) control.steps = sim_.params.simulation.steps;
-    if (sim_.params.simulation.duration_s > 0) control.steps = steps_for(sim_.params.simulation, sim_.dt);
-    control.series_every = sim_.params.simulation.series_every > 0 ? sim_.params.simulation.series_every
-                                                                    : std::max<std::int64_t>(1, control.steps / 1000);
-    control.vtk_every = sim_.params.simulation.vtk_every > 0 ? sim_.params.simulation.vtk_every
-                        : sim_.params.simulation.vtk_every < 0 ? 0 : std::max<std::int64_t>(1, control.steps / 10);
+    LoopControl control = loop_control(sim_.params.simulation, sim_.dt,
+                                       static_cast<std::int64_t>(std::ceil(sp.max_strain / sp.strain_rate_s / sim_.dt)), 1000, 10);
     control.columns = {
         {"t_s", [](const Simulation& s) { return s.time; }},
         {"axial_strain", [this](const Simulation&) { return axial_strain(); }},
@@ -119,10 +113,7 @@ class UniaxialRun : public PreparedRun {
         {"lateral_strain", [this](const Simulation&) { return lateral_strain(); }},
         {"volumetric_strain", [this](const Simulation&) { return axial_strain() - 2.0 * lateral_strain(); }},
     };
-    for (SeriesColumn& c : standard_series_columns())
-      if (c.header != "t_s") control.columns.push_back(std::move(c));
-    for (SeriesColumn& c : link_series_columns()) control.columns.push_back(std::move(c));
-    control.particle_fields = [](const Simulation& s) { return std::vector<VtkField>{{"damage", 1, damage_per_de(s)}}; };
+    add_standard_outputs(control, true);
     control.stop = [this](Simulation& s, std::string& reason) {
       const double strain = axial_strain(), stress = axial_stress();
       strain_.push_back(strain);
@@ -228,14 +219,9 @@ class HydrostaticRun : public PreparedRun {
     if (!settings.quiet) print_packing(packing_);
     sim_.initialise();
     const SpecimenParams& sp = sim_.params.specimen;
-    LoopControl control;
     // Loading and unloading, each at most max_strain per axis.
-    control.steps = static_cast<std::int64_t>(std::ceil(2.0 * sp.max_strain / sp.strain_rate_s / sim_.dt));
-    if (sim_.params.simulation.steps > 0) control.steps = sim_.params.simulation.steps;
-    control.series_every = sim_.params.simulation.series_every > 0 ? sim_.params.simulation.series_every
-                                                                    : std::max<std::int64_t>(1, control.steps / 1000);
-    control.vtk_every = sim_.params.simulation.vtk_every > 0 ? sim_.params.simulation.vtk_every
-                        : sim_.params.simulation.vtk_every < 0 ? 0 : std::max<std::int64_t>(1, control.steps / 10);
+    LoopControl control = loop_control(sim_.params.simulation, sim_.dt,
+                                       static_cast<std::int64_t>(std::ceil(2.0 * sp.max_strain / sp.strain_rate_s / sim_.dt)), 1000, 10);
     control.columns = {
         {"t_s", [](const Simulation& s) { return s.time; }},
         {"mean_stress_pa", [this](const Simulation&) { return mean_stress(); }},
@@ -244,10 +230,7 @@ class HydrostaticRun : public PreparedRun {
         {"stress_y_pa", [this](const Simulation&) { return wall_stress(1); }},
         {"stress_z_pa", [this](const Simulation&) { return wall_stress(2); }},
     };
-    for (SeriesColumn& c : standard_series_columns())
-      if (c.header != "t_s") control.columns.push_back(std::move(c));
-    for (SeriesColumn& c : link_series_columns()) control.columns.push_back(std::move(c));
-    control.particle_fields = [](const Simulation& s) { return std::vector<VtkField>{{"damage", 1, damage_per_de(s)}}; };
+    add_standard_outputs(control, true);
     control.stop = [this](Simulation& s, std::string& reason) {
       const double p = mean_stress(), ev = volumetric_strain();
       if (!unloading_) {

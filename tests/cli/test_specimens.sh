@@ -6,7 +6,7 @@
 source "$(dirname "$0")/common.sh"
 export DEMCRETE_CACHE="$WORK/cache"
 "$DEMCRETE" run "$SRC/examples/uniaxial.toml" --out "$WORK/uni" --quiet --set simulation.vtk_every=-1 \
-  --set specimen.strain_rate_s=2 --set simulation.dt_safety=0.5
+  --set specimen.strain_rate_s=2 --set simulation.dt_safety=0.5 --set specimen.stop_stress_ratio=0.8
 "$DEMCRETE" run "$SRC/examples/hydrostatic.toml" --out "$WORK/hyd" --quiet --set simulation.vtk_every=-1 \
   --set packing.r_min_m=0.00265 --set packing.r_max_m=0.0106 --set specimen.strain_rate_s=20 --set simulation.dt_safety=0.4
 # The packing was cached: a second run reads it back.
