@@ -336,7 +336,11 @@ void Simulation::compute_interaction_forces() {
           kn = c.normal_stiffness;
           ks = c.shear_stiffness;
           kr = c.rolling_stiffness;
-          stored_before = concrete_stored_energy(c, before, opening_prev);
+          // A virgin link on AB/AE before and after the step stores K_n w^2/2 and
+          // dissipates nothing: the common case skips the general energy function.
+          const bool virgin = before.state == LinkState::Elastic && before.max_closure == 0.0 && before.max_opening == 0.0;
+          stored_before = virgin ? 0.5 * c.normal_stiffness * opening_prev * opening_prev
+                                 : concrete_stored_energy(c, before, opening_prev);
           normal_force = concrete_normal_force(c, h, opening);
           broke = h.state == LinkState::Broken;
           if (!broke) {
@@ -346,7 +350,10 @@ void Simulation::compute_interaction_forces() {
               broke = true;
             }
           }
-          stored_after = broke ? 0.0 : concrete_stored_energy(c, h, opening);
+          const bool still_virgin = virgin && h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
+          stored_after = broke ? 0.0
+                         : still_virgin ? 0.5 * c.normal_stiffness * opening * opening
+                                        : concrete_stored_energy(c, h, opening);
         } else {
           const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, steel);
           kn = c.normal_stiffness;

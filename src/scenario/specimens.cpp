@@ -1,6 +1,7 @@
 // Laboratory tests (SPEC 4, 5; issue 4): uniaxial compression of a cylinder
 // between rigid platens at constant strain rate, and hydrostatic compression of a
 // cube to 650 MPa mean stress and back.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,6 +31,22 @@ void print_packing(const Packing& packing) {
   std::printf("packing: %zu DEs, solid fraction %.4f, %.2f contacts per DE, %s in %.1f s (%s)\n", packing.centres.size(),
               packing.solid_fraction, packing.mean_contacts, packing.from_cache ? "read from the cache" : "built",
               packing.build_s, packing.cache_file.c_str());
+}
+
+// Solid fraction, contacts, radius histogram (10 bins over [r_min, r_max]) for summary.json.
+nlohmann::json packing_report(const Packing& packing, const PackingParams& pp) {
+  std::vector<int> counts(10, 0);
+  std::vector<double> edges;
+  for (int b = 0; b <= 10; ++b) edges.push_back(pp.r_min_m + (pp.r_max_m - pp.r_min_m) * b / 10.0);
+  for (double r : packing.radii) {
+    const int b = pp.r_max_m > pp.r_min_m ? static_cast<int>((r - pp.r_min_m) / (pp.r_max_m - pp.r_min_m) * 10.0) : 0;
+    ++counts[std::clamp(b, 0, 9)];
+  }
+  return {{"n_des", packing.centres.size()},          {"solid_fraction", packing.solid_fraction},
+          {"mean_contacts_per_de", packing.mean_contacts}, {"max_overlap_ratio", packing.max_overlap_ratio},
+          {"r_min_m", pp.r_min_m},                       {"r_max_m", pp.r_max_m},
+          {"radius_histogram", {{"edges_m", edges}, {"counts", counts}}},
+          {"build_s", packing.build_s},                  {"from_cache", packing.from_cache}};
 }
 
 void add_concrete(Simulation& sim, const Packing& packing) {
@@ -156,8 +173,7 @@ class UniaxialRun : public PreparedRun {
     j["strain_at_peak"] = strain_at_peak_;
     j["kinetic_to_elastic_energy_max"] = kinetic_ratio_;
     j["specimen"] = {{"diameter_m", sp.diameter_m}, {"height_m", height0_}, {"strain_rate_s", sp.strain_rate_s}};
-    j["packing"] = {{"solid_fraction", packing_.solid_fraction}, {"mean_contacts_per_de", packing_.mean_contacts},
-                    {"r_min_m", sim_.params.packing.r_min_m}, {"r_max_m", sim_.params.packing.r_max_m}};
+    j["packing"] = packing_report(packing_, sim_.params.packing);
     if (!settings.quiet) {
       std::fputs(performance_report(sim_, loop).c_str(), stdout);
       std::printf("uniaxial: f_c %.2f MPa at strain %.3f %%, E %.2f GPa, nu %.3f, max kinetic/elastic %.3g\n", peak_ / 1e6,
@@ -275,7 +291,7 @@ class HydrostaticRun : public PreparedRun {
       moduli.push_back(e_hi > e_lo && e_lo >= 0 ? (hi - lo) / (e_hi - e_lo) : 0.0);
     }
     j["tangent_bulk_modulus_by_tenth_pa"] = moduli;
-    j["packing"] = {{"solid_fraction", packing_.solid_fraction}, {"mean_contacts_per_de", packing_.mean_contacts}};
+    j["packing"] = packing_report(packing_, sim_.params.packing);
     if (!settings.quiet) {
       std::fputs(performance_report(sim_, loop).c_str(), stdout);
       std::printf("hydrostatic: max mean stress %.1f MPa at volumetric strain %.3f %%, permanent %.3f %%\n", max_stress_ / 1e6,
