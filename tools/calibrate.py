@@ -59,18 +59,26 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--set", action="append", default=[])
     a = ap.parse_args()
+    if os.path.exists(a.out) and os.listdir(a.out):
+        print(f"error: {a.out}:0: output folder exists and is not empty; give a new --out", file=sys.stderr)
+        sys.exit(2)
     os.makedirs(a.out, exist_ok=True)
-    params = {"concrete.interaction_range": 1.6, "concrete.moment_limit": 0.5, "concrete.ks_over_kn": 0.2,
-              "concrete.eps_c2": 0.05}
+    # Start from the current defaults (docs/calibration.md).
+    params = {"concrete.interaction_range": 1.65, "concrete.moment_limit": 1.0, "concrete.ks_over_kn": 0.09,
+              "concrete.eps_c2": 0.02}
+    fixed = {}  # other --set keys (specimen size, radii, ...), passed to every run unchanged
     for kv in a.set:
         k, v = kv.split("=", 1)
-        params[k] = float(v)
+        if k in params:
+            params[k] = float(v)
+        else:
+            fixed[k] = v
     history = []
     lines = ["# Calibration runs", "", "| it | " + " | ".join(k for k, *_ in KNOBS) +
              " | E (GPa) | f_c (MPa) | nu | eps_v at 650 MPa (%) |", "|" + "---|" * (len(KNOBS) + 5)]
     for it in range(a.iterations):
-        uni = run("uniaxial", os.path.join(a.out, f"uniaxial-{it}"), params, a.threads)
-        hyd = run("hydrostatic", os.path.join(a.out, f"hydrostatic-{it}"), params, a.threads)
+        uni = run("uniaxial", os.path.join(a.out, f"uniaxial-{it}"), {**fixed, **params}, a.threads)
+        hyd = run("hydrostatic", os.path.join(a.out, f"hydrostatic-{it}"), {**fixed, **params}, a.threads)
         measured = dict(uni)
         measured["volumetric_strain_650"] = hyd["volumetric_strain_650"]
         history.append((dict(params), measured))
