@@ -10,8 +10,15 @@ gtest_discover_tests(demcrete_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # Command-line tests: run the real binary (exit status, error lines, output files).
 file(GLOB DEMCRETE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_*.sh)
+# "long": minutes of simulation, run in the Release pass only (.ci/run skips them
+# under the sanitizers, where they would take half an hour; the same code paths run
+# there through the shorter tests).
+set(DEMCRETE_LONG_CLI_TESTS test_specimens test_plots)
 foreach(script ${DEMCRETE_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:demcrete> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 600)
+  set_tests_properties(cli.${name} PROPERTIES TIMEOUT 1200)
+  if(name IN_LIST DEMCRETE_LONG_CLI_TESTS)
+    set_tests_properties(cli.${name} PROPERTIES LABELS long)
+  endif()
 endforeach()

@@ -11,8 +11,8 @@ export DEMCRETE_CACHE="$WORK/cache"
   --set packing.r_min_m=0.00265 --set packing.r_max_m=0.0106 --set specimen.strain_rate_s=20 --set simulation.dt_safety=0.4
 # The packing was cached: a second run reads it back.
 "$DEMCRETE" run "$SRC/examples/uniaxial.toml" --out "$WORK/uni2" --set simulation.vtk_every=-1 \
-  --set specimen.diameter_m=0.08 --set specimen.height_m=0.16 --set simulation.steps=10 | grep -q "read from the cache" \
-  || fail "the packing cache was not reused"
+  --set simulation.steps=10 > "$WORK/uni2.txt"
+grep -q "read from the cache" "$WORK/uni2.txt" || fail "the packing cache was not reused"
 python3 - "$WORK/uni/summary.json" "$WORK/hyd/summary.json" <<'PY'
 import json, sys
 uni, hyd = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
