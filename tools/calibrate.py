@@ -52,6 +52,14 @@ def run(kind, out, sets, threads):
     return s
 
 
+def miss(m):
+    """Sum of the relative misses of the targets (0 when all are met)."""
+    def outside(value, lo, hi):
+        return max(0.0, lo - value, value - hi) / (0.5 * (lo + hi))
+    return (outside(m["young_modulus_pa"], 30e9, 35e9) + outside(m["peak_stress_pa"], 38e6, 42e6) +
+            outside(m["poisson_ratio"], 0.15, 0.25) + outside(m["volumetric_strain_650"], 0.08, 0.10))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--out", default=os.path.join("out", "calibration"))
@@ -102,15 +110,15 @@ def main():
                     if abs(s) > 0.02 and (s > 0) == (slope > 0):
                         slope = s
             value = params[key] * math.exp(math.log(target / q) / slope)
-            value = params[key] * min(max(value / params[key], 0.6), 1.6)  # bounded steps
+            value = params[key] * min(max(value / params[key], 0.8), 1.25)  # small steps: the knobs interact
             new[key] = min(max(value, lo), hi)
         params = new
     with open(os.path.join(a.out, "calibrated.toml"), "w") as f:
         f.write("# calibrated by tools/calibrate.py\n[concrete]\n")
-        best_params, best = history[-1]
+        best_params, best = min(history, key=lambda h: miss(h[1]))
         for k, v in best_params.items():
             f.write(f"{k.split('.', 1)[1]} = {v:.6g}\n")
-    lines += ["", "Final: E = %.1f GPa, f_c = %.1f MPa, nu = %.3f, eps_v(650 MPa) = %.2f %%" %
+    lines += ["", "Best: E = %.1f GPa, f_c = %.1f MPa, nu = %.3f, eps_v(650 MPa) = %.2f %%" %
               (best["young_modulus_pa"] / 1e9, best["peak_stress_pa"] / 1e6, best["poisson_ratio"],
                100 * best["volumetric_strain_650"])]
     open(os.path.join(a.out, "report.md"), "w").write("\n".join(lines) + "\n")
