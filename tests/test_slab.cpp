@@ -1,7 +1,8 @@
-// The reinforced slab builder (SPEC 4, 5): the reference rebar layout, and
-// concrete packed around the bars.
+// The reinforced slab builder (SPEC 4, 5): the reference rebar layout.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <set>
 
 #include "build/slab.hpp"
 
@@ -20,8 +21,13 @@ TEST(Slab, ReferenceRebarLayout) {
     EXPECT_LE(x.z() + 0.005, 0.188 + 1e-12);   // and at the top
     EXPECT_GE(std::min(x.x(), x.y()), 0.005);  // inside the slab
   }
-  // 32 bars of 10 mm in a 1.46 m x 0.208 m section: 0.83 % each way each face (SPEC 5: about 0.8 %).
-  const double ratio = 100.0 * 32 * kPi * 0.005 * 0.005 / (1.46 * 0.208);
+  // The bottom layer along x: its bars, counted from the layout, cross a 1.46 m x 0.208 m
+  // section; 32 bars of 10 mm give 0.83 % each way each face (SPEC 5: about 0.8 %).
+  std::set<double> bars_along_x;
+  for (std::size_t k = 1; k < bars.size(); ++k)
+    if (std::fabs(bars[k].z() - 0.025) < 1e-12 && bars[k].y() == bars[k - 1].y()) bars_along_x.insert(bars[k].y());
+  const double ratio = 100.0 * bars_along_x.size() * kPi * 0.005 * 0.005 / (1.46 * 0.208);
+  EXPECT_EQ(bars_along_x.size(), 32u);
   EXPECT_NEAR(ratio, 0.83, 0.01);
 }
 

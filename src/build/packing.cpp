@@ -44,6 +44,23 @@ double packing_volume(const PackingSpec& spec) {
   return spec.size_m.x() * spec.size_m.y() * spec.size_m.z();
 }
 
+// Solid fraction, touching neighbours per DE (gap <= 1e-3 R_min) and largest
+// relative overlap of out.centres / out.radii.
+void measure_packing(const PackingSpec& spec, Packing& out) {
+  double volume = 0.0;
+  for (double r : out.radii) volume += sphere_volume(r);
+  out.solid_fraction = volume / packing_volume(spec);
+  std::vector<CandidatePair> pairs;
+  find_pairs(out.centres, out.radii, 1.0, 1e-3 * spec.r_min_m, pairs);
+  out.mean_contacts = out.centres.empty() ? 0.0 : 2.0 * static_cast<double>(pairs.size()) / out.centres.size();
+  out.max_overlap_ratio = 0.0;
+  for (const CandidatePair& c : pairs) {
+    const double ri = out.radii[c.first], rj = out.radii[c.second];
+    const double overlap = ri + rj - (out.centres[c.second] - out.centres[c.first]).norm();
+    out.max_overlap_ratio = std::max(out.max_overlap_ratio, overlap / std::min(ri, rj));
+  }
+}
+
 Packing build_packing(const PackingSpec& spec) {
   const double start = omp_get_wtime();
   if (!(spec.r_min_m > 0.0 && spec.r_max_m >= spec.r_min_m)) throw std::invalid_argument("packing: need 0 < r_min <= r_max");
@@ -180,7 +197,6 @@ Packing build_packing(const PackingSpec& spec) {
   out.removed_at_jamming = removed;
   const double cylinder_radius = 0.5 * spec.size_m.x();
   const Vec3 axis_centre(cylinder_radius, cylinder_radius, 0.0);
-  double volume = 0.0;
   for (std::size_t p = 0; p < radii.size(); ++p) {
     Vec3 xp = x[p];
     if (spec.shape == PackingShape::Cylinder) {
@@ -190,17 +206,8 @@ Packing build_packing(const PackingSpec& spec) {
     }
     out.centres.push_back(xp);
     out.radii.push_back(radii[p]);
-    volume += sphere_volume(radii[p]);
   }
-  out.solid_fraction = volume / packing_volume(spec);
-  // Contacts among the kept DEs.
-  find_pairs(out.centres, out.radii, 1.0, 1e-3 * spec.r_min_m, pairs);
-  out.mean_contacts = out.centres.empty() ? 0.0 : 2.0 * static_cast<double>(pairs.size()) / out.centres.size();
-  for (const CandidatePair& c : pairs) {
-    const double ri = out.radii[c.first], rj = out.radii[c.second];
-    const double overlap = ri + rj - (out.centres[c.second] - out.centres[c.first]).norm();
-    out.max_overlap_ratio = std::max(out.max_overlap_ratio, overlap / std::min(ri, rj));
-  }
+  measure_packing(spec, out);
   out.build_s = omp_get_wtime() - start;
   return out;
 }
@@ -231,20 +238,11 @@ Packing cached_packing(const PackingSpec& spec, const std::string& cache_dir) {
   if (fs::is_regular_file(file, ec)) {
     const double start = omp_get_wtime();
     Packing out;
-    double volume = 0.0;
     for (const ParticleRecord& r : read_particles_csv(file.string())) {
       out.centres.push_back(r.position);
       out.radii.push_back(r.radius);
-      volume += sphere_volume(r.radius);
     }
-    out.solid_fraction = volume / packing_volume(spec);
-    std::vector<CandidatePair> pairs;
-    find_pairs(out.centres, out.radii, 1.0, 1e-3 * spec.r_min_m, pairs);
-    out.mean_contacts = out.centres.empty() ? 0.0 : 2.0 * static_cast<double>(pairs.size()) / out.centres.size();
-    for (const CandidatePair& c : pairs) {
-      const double ri = out.radii[c.first], rj = out.radii[c.second];
-      out.max_overlap_ratio = std::max(out.max_overlap_ratio, (ri + rj - (out.centres[c.second] - out.centres[c.first]).norm()) / std::min(ri, rj));
-    }
+    measure_packing(spec, out);
     out.from_cache = true;
     out.cache_file = file.string();
     out.build_s = omp_get_wtime() - start;

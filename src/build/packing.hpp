@@ -30,7 +30,7 @@ struct Packing {
   std::vector<Vec3> centres;
   std::vector<double> radii;
   double solid_fraction = 0.0;        // sphere volume / container volume
-  double mean_contacts = 0.0;         // touching neighbours per DE (gap <= 1e-3 R_avg)
+  double mean_contacts = 0.0;         // touching neighbours per DE (gap <= 1e-3 R_min)
   double max_overlap_ratio = 0.0;     // largest overlap / smaller radius
   int removed_at_jamming = 0;         // DEs taken out because the target was above jamming
   double build_s = 0.0;

@@ -105,7 +105,8 @@ struct SpecimenParams {            // [specimen]
   double strain_rate_s = 0.5;      // 1/s: uniaxial axial strain rate; hydrostatic strain rate per axis
   double platen_friction_deg = 0.0;
   double stop_stress_ratio = 0.3;  // uniaxial: stop once past the peak and below this fraction of it
-  double max_strain = 0.01;        // uniaxial: axial strain limit; hydrostatic: per-axis strain limit 0.1
+  double max_strain = 0.01;        // uniaxial: axial strain limit; hydrostatic: per-axis strain limit
+                                   // (loading stops at a volumetric strain of 3 x max_strain)
   double max_mean_stress_pa = 650e6;  // hydrostatic: load to this mean stress, then unload
 };
 

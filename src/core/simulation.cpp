@@ -384,7 +384,8 @@ void Simulation::compute_interaction_forces() {
           normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
           const double limit = friction_limit(normal_force, tan_phi);
           const double shear_energy = 0.5 * shear.squaredNorm() / ks;
-          if (shear.norm() > limit) shear *= limit / shear.norm();
+          const double magnitude = shear.norm();
+          if (magnitude > limit) shear *= limit / magnitude;
           dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() / ks;
           // A link that breaks in compression hands part of its energy to the contact
           // it becomes: only the rest is released.

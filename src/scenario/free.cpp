@@ -5,9 +5,7 @@
 #include <filesystem>
 #include <fmt/core.h>
 
-#include "analysis/link_statistics.hpp"
 #include "build/lattice.hpp"
-#include "io/vtk.hpp"
 #include "core/error.hpp"
 #include "io/particles_csv.hpp"
 #include "scenario/scenarios.hpp"
@@ -23,7 +21,7 @@ namespace {
 
 class FreeRun : public PreparedRun {
  public:
-  explicit FreeRun(const Scenario& scenario) : scenario_(scenario) {
+  explicit FreeRun(const Scenario& scenario) {
     const Params& p = scenario.params;
     sim_.params = p;
     std::vector<ParticleRecord> records;
@@ -69,7 +67,6 @@ class FreeRun : public PreparedRun {
   }
 
  private:
-  Scenario scenario_;
   Simulation sim_;
 };
 

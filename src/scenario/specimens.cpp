@@ -7,10 +7,7 @@
 #include <filesystem>
 #include <fmt/core.h>
 
-#include "analysis/link_statistics.hpp"
 #include "build/packing.hpp"
-#include "core/error.hpp"
-#include "io/vtk.hpp"
 #include "scenario/scenarios.hpp"
 
 namespace demcrete {
@@ -64,7 +61,8 @@ Wall platen(double z, const Vec3& normal, const Vec3& velocity, double friction_
   return w;
 }
 
-// Linear interpolation of y at the first crossing of x_target on an increasing run of xs.
+// Secant modulus level / strain at the first point of the loading curve where the
+// stress reaches `level` (linear interpolation between samples); 0 if it never does.
 double secant_at_fraction(const std::vector<double>& strain, const std::vector<double>& stress, double level,
                           double* strain_at_level) {
   for (std::size_t k = 1; k < stress.size(); ++k)
@@ -79,7 +77,7 @@ double secant_at_fraction(const std::vector<double>& strain, const std::vector<d
 
 class UniaxialRun : public PreparedRun {
  public:
-  explicit UniaxialRun(const Scenario& scenario) : scenario_(scenario) {
+  explicit UniaxialRun(const Scenario& scenario) {
     sim_.params = scenario.params;
     sim_.params.simulation.cohesive = true;
     const SpecimenParams& sp = sim_.params.specimen;
@@ -183,7 +181,6 @@ class UniaxialRun : public PreparedRun {
   }
 
  private:
-  Scenario scenario_;
   Simulation sim_;
   Packing packing_;
   double height0_ = 0, area_ = 0;
@@ -200,7 +197,7 @@ class UniaxialRun : public PreparedRun {
 // back to zero.
 class HydrostaticRun : public PreparedRun {
  public:
-  explicit HydrostaticRun(const Scenario& scenario) : scenario_(scenario) {
+  explicit HydrostaticRun(const Scenario& scenario) {
     sim_.params = scenario.params;
     sim_.params.simulation.cohesive = true;
     const double a = sim_.params.specimen.edge_m;
@@ -301,7 +298,6 @@ class HydrostaticRun : public PreparedRun {
   }
 
  private:
-  Scenario scenario_;
   Simulation sim_;
   Packing packing_;
   double edge0_ = 0;
