@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,7 +19,13 @@ namespace demcrete {
 
 namespace {
 
-constexpr int kAlgorithmVersion = 1;
+constexpr int kAlgorithmVersion = 1;  // obstacles enter the key only when present
+
+// Penalty stiffness of DE-obstacle overlaps relative to DE-DE overlaps. FIRE's
+// explicit steps stay stable for step^2 * stiffness < 4 (step <= 0.25).
+constexpr double kObstacleStiffness = 10.0;
+// Relative overlap above which a DE among obstacles counts as caged (taken out).
+constexpr double kCagedOverlap = 0.05;
 
 double sphere_volume(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
 
@@ -37,6 +44,44 @@ double draw_radius(const PackingSpec& spec, std::mt19937_64& rng) {
   return d.back().first;
 }
 
+// The obstacles in a uniform grid of cell edge >= r_obstacle + r_max: a DE of
+// radius <= r_max can only overlap obstacles of the 27 cells around its centre.
+class ObstacleGrid {
+ public:
+  ObstacleGrid(const std::vector<Vec3>& centres, const std::vector<double>& radii, const Vec3& box, double r_max)
+      : centres_(centres), radii_(radii) {
+    double r_obstacle = 0.0;
+    for (double r : radii) r_obstacle = std::max(r_obstacle, r);
+    cell_ = r_obstacle + r_max;
+    for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(box[a] / cell_));
+    cells_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
+    for (std::size_t k = 0; k < centres.size(); ++k) cells_[index(coords(centres[k]))].push_back(k);
+  }
+  bool overlaps(const Vec3& x, double r) const {
+    if (centres_.empty()) return false;
+    const std::array<int, 3> c = coords(x);
+    for (int i = std::max(0, c[0] - 1); i <= std::min(n_[0] - 1, c[0] + 1); ++i)
+      for (int j = std::max(0, c[1] - 1); j <= std::min(n_[1] - 1, c[1] + 1); ++j)
+        for (int k = std::max(0, c[2] - 1); k <= std::min(n_[2] - 1, c[2] + 1); ++k)
+          for (std::size_t o : cells_[index({i, j, k})])
+            if ((centres_[o] - x).norm() < radii_[o] + r) return true;
+    return false;
+  }
+
+ private:
+  std::array<int, 3> coords(const Vec3& x) const {
+    std::array<int, 3> c;
+    for (int a = 0; a < 3; ++a) c[a] = std::clamp(static_cast<int>(std::floor(x[a] / cell_)), 0, n_[a] - 1);
+    return c;
+  }
+  std::size_t index(const std::array<int, 3>& c) const { return (static_cast<std::size_t>(c[0]) * n_[1] + c[1]) * n_[2] + c[2]; }
+  const std::vector<Vec3>& centres_;
+  const std::vector<double>& radii_;
+  double cell_ = 1.0;
+  int n_[3] = {1, 1, 1};
+  std::vector<std::vector<std::size_t>> cells_;
+};
+
 }  // namespace
 
 double packing_volume(const PackingSpec& spec) {
@@ -47,9 +92,10 @@ double packing_volume(const PackingSpec& spec) {
 // Solid fraction, touching neighbours per DE (gap <= 1e-3 R_min) and largest
 // relative overlap of out.centres / out.radii.
 void measure_packing(const PackingSpec& spec, Packing& out) {
-  double volume = 0.0;
+  double volume = 0.0, obstacles = 0.0;
   for (double r : out.radii) volume += sphere_volume(r);
-  out.solid_fraction = volume / packing_volume(spec);
+  for (double r : spec.obstacle_radii) obstacles += sphere_volume(r);
+  out.solid_fraction = volume / (packing_volume(spec) - obstacles);
   std::vector<CandidatePair> pairs;
   find_pairs(out.centres, out.radii, 1.0, 1e-3 * spec.r_min_m, pairs);
   out.mean_contacts = out.centres.empty() ? 0.0 : 2.0 * static_cast<double>(pairs.size()) / out.centres.size();
@@ -68,7 +114,10 @@ Packing build_packing(const PackingSpec& spec) {
   // A cylinder is cut from a box packing of its bounding box: no wall layering on
   // its lateral surface.
   const Vec3 box = spec.shape == PackingShape::Cylinder ? Vec3(spec.size_m.x(), spec.size_m.x(), spec.size_m.z()) : spec.size_m;
-  const double box_volume = box.x() * box.y() * box.z();
+  double obstacle_volume = 0.0;
+  for (double r : spec.obstacle_radii) obstacle_volume += sphere_volume(r);
+  const double box_volume = box.x() * box.y() * box.z() - obstacle_volume;
+  if (spec.obstacle_centres.size() != spec.obstacle_radii.size()) throw std::invalid_argument("packing: obstacle sizes");
 
   // Radii until the target solid volume is reached, sorted largest first.
   std::vector<double> radii;
@@ -87,38 +136,70 @@ Packing build_packing(const PackingSpec& spec) {
   std::size_t n = radii.size();
   std::vector<Vec3> x(n), v(n, Vec3::Zero()), f(n);
   std::vector<double> overlap_sum(n, 0.0);
+  // With obstacles: each DE's largest relative overlap (DEs, obstacles, walls).
+  const bool caged = !spec.obstacle_centres.empty();
+  std::vector<double> largest(caged ? n : 0, 0.0);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
+  // With obstacles, a DE starts where it does not overlap one (up to 200 tries):
+  // a DE too large to pass between obstacles (a rebar mesh) must not start on
+  // the wrong side of them, where it would stay stuck.
+  const ObstacleGrid obstacles(spec.obstacle_centres, spec.obstacle_radii, box, spec.r_max_m);
   for (std::size_t p = 0; p < n; ++p)
-    x[p] = Vec3(radii[p] + (box.x() - 2 * radii[p]) * u01(rng), radii[p] + (box.y() - 2 * radii[p]) * u01(rng),
-                radii[p] + (box.z() - 2 * radii[p]) * u01(rng));
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      x[p] = Vec3(radii[p] + (box.x() - 2 * radii[p]) * u01(rng), radii[p] + (box.y() - 2 * radii[p]) * u01(rng),
+                  radii[p] + (box.z() - 2 * radii[p]) * u01(rng));
+      if (!obstacles.overlaps(x[p], radii[p])) break;
+    }
   std::vector<CandidatePair> pairs;
   std::vector<Vec3> x_at_search;
+  // DEs then obstacles, for the neighbour search.
+  std::vector<Vec3> all_x;
+  std::vector<double> all_r;
   const double skin = 0.3 * radii.back();
   double worst = 1e300;
   auto compute_forces = [&]() {
     double max_move2 = 0.0;
     for (std::size_t p = 0; p < x_at_search.size(); ++p) max_move2 = std::max(max_move2, (x[p] - x_at_search[p]).squaredNorm());
     if (x_at_search.empty() || 4.0 * max_move2 > skin * skin) {
-      find_pairs(x, radii, 1.0, skin, pairs);
+      all_x.assign(x.begin(), x.end());
+      all_x.insert(all_x.end(), spec.obstacle_centres.begin(), spec.obstacle_centres.end());
+      all_r.assign(radii.begin(), radii.end());
+      all_r.insert(all_r.end(), spec.obstacle_radii.begin(), spec.obstacle_radii.end());
+      find_pairs(all_x, all_r, 1.0, skin, pairs);
       x_at_search = x;
     }
     std::fill(f.begin(), f.end(), Vec3::Zero());
     std::fill(overlap_sum.begin(), overlap_sum.end(), 0.0);
+    std::fill(largest.begin(), largest.end(), 0.0);
     worst = 0.0;
     for (const CandidatePair& c : pairs) {
-      Vec3 d = x[c.second] - x[c.first];
+      if (c.first >= n) continue;  // two obstacles
+      const bool obstacle = c.second >= n;
+      const Vec3& xs = obstacle ? spec.obstacle_centres[c.second - n] : x[c.second];
+      const double rs = obstacle ? spec.obstacle_radii[c.second - n] : radii[c.second];
+      Vec3 d = xs - x[c.first];
       double distance = d.norm();
       if (distance < 1e-12 * radii.back()) {  // coincident centres: separate along a fixed axis
         d = Vec3::UnitX();
         distance = 1.0;
       }
-      const double overlap = radii[c.first] + radii[c.second] - distance;
+      const double overlap = radii[c.first] + rs - distance;
       if (overlap <= 0.0) continue;
-      worst = std::max(worst, overlap / std::min(radii[c.first], radii[c.second]));
+      worst = std::max(worst, overlap / std::min(radii[c.first], rs));
+      if (caged) {
+        largest[c.first] = std::max(largest[c.first], overlap / radii[c.first]);
+        if (!obstacle) largest[c.second] = std::max(largest[c.second], overlap / radii[c.second]);
+      }
+      if (obstacle) {
+        // Stiffer than DE-DE overlaps, so the crowd of DEs cannot push one through a bar.
+        f[c.first] -= d * (kObstacleStiffness * overlap / distance);
+        overlap_sum[c.first] += overlap / radii[c.first];
+        continue;
+      }
       const Vec3 push = d * (overlap / distance);
       f[c.first] -= push;
-      f[c.second] += push;
       overlap_sum[c.first] += overlap / radii[c.first];
+      f[c.second] += push;
       overlap_sum[c.second] += overlap / radii[c.second];
     }
     for (std::size_t p = 0; p < n; ++p)
@@ -126,6 +207,7 @@ Packing build_packing(const PackingSpec& spec) {
         const double low = radii[p] - x[p][d], high = x[p][d] + radii[p] - box[d];
         if (low > 0.0) f[p][d] += low, worst = std::max(worst, low / radii[p]);
         if (high > 0.0) f[p][d] -= high, worst = std::max(worst, high / radii[p]);
+        if (caged) largest[p] = std::max({largest[p], low / radii[p], high / radii[p]});
       }
   };
   // FIRE with unit masses and unit stiffness (lengths in m, "time" in steps).
@@ -140,7 +222,7 @@ Packing build_packing(const PackingSpec& spec) {
   // just below jamming with every radius still in [r_min, r_max].
   int removed = 0;
   for (; iteration < 60000 && worst > tolerance; ++iteration) {
-    if (iteration > 0 && iteration % 3000 == 0) {
+    if (iteration > 0 && iteration % (caged ? 1000 : 3000) == 0) {
       std::vector<std::size_t> order(n);
       for (std::size_t p = 0; p < n; ++p) order[p] = p;
       const std::size_t drop = std::max<std::size_t>(1, n * 3 / 1000);
@@ -149,12 +231,29 @@ Packing build_packing(const PackingSpec& spec) {
       });
       std::vector<char> keep(n, 1);
       for (std::size_t k = 0; k < drop; ++k) keep[order[k]] = 0;
+      // Among obstacles a DE can be caged (between a bar and a wall, say) with
+      // an overlap no rearrangement removes, and the jamming fraction is lower:
+      // every 1000 iterations, up to 1 % of the DEs still overlapping by more
+      // than 5 % of their radius go too, the worst first.
+      if (caged) {
+        std::vector<std::size_t> stuck;
+        for (std::size_t p = 0; p < n; ++p)
+          if (keep[p] && largest[p] > kCagedOverlap) stuck.push_back(p);
+        const std::size_t most = std::min(stuck.size(), std::max<std::size_t>(1, n / 100));
+        std::partial_sort(stuck.begin(), stuck.begin() + most, stuck.end(), [&](std::size_t a, std::size_t b) {
+          return largest[a] != largest[b] ? largest[a] > largest[b] : a < b;
+        });
+        for (std::size_t k = 0; k < most; ++k) keep[stuck[k]] = 0;
+      }
+      std::size_t dropped = 0;
+      for (std::size_t p = 0; p < n; ++p) dropped += !keep[p];
       std::size_t m = 0;
       for (std::size_t p = 0; p < n; ++p)
         if (keep[p]) {
           x[m] = x[p];
           v[m] = v[p];
           radii[m] = radii[p];
+          if (caged) largest[m] = largest[p];
           ++m;
         }
       n = m;
@@ -163,7 +262,8 @@ Packing build_packing(const PackingSpec& spec) {
       f.resize(n);
       radii.resize(n);
       overlap_sum.resize(n);
-      removed += static_cast<int>(drop);
+      if (caged) largest.resize(n);
+      removed += static_cast<int>(dropped);
       x_at_search.clear();
       compute_forces();
     }
@@ -218,6 +318,10 @@ std::string packing_key(const PackingSpec& spec) {
                                  static_cast<int>(spec.shape), spec.size_m.x(), spec.size_m.y(), spec.size_m.z(),
                                  spec.r_min_m, spec.r_max_m, spec.seed, spec.target_fraction);
   for (const auto& [r, f] : spec.distribution) text += fmt::format(";{:.17g}:{:.17g}", r, f);
+  for (std::size_t k = 0; k < spec.obstacle_centres.size(); ++k) {
+    const Vec3& c = spec.obstacle_centres[k];
+    text += fmt::format(";o{:.17g},{:.17g},{:.17g},{:.17g}", c.x(), c.y(), c.z(), spec.obstacle_radii[k]);
+  }
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : text) {
     h ^= c;

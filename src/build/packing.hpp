@@ -24,12 +24,17 @@ struct PackingSpec {
   std::vector<std::pair<double, double>> distribution;
   std::uint64_t seed = 1;
   double target_fraction = 0.62;       // solid fraction aimed at (lowered slightly when it jams)
+  // Fixed spheres the DEs pack around (the rebar of a slab): they do not move,
+  // the DEs may not overlap them, and the target fraction applies to the
+  // container volume they leave. Part of the cache key.
+  std::vector<Vec3> obstacle_centres;
+  std::vector<double> obstacle_radii;
 };
 
 struct Packing {
   std::vector<Vec3> centres;
   std::vector<double> radii;
-  double solid_fraction = 0.0;        // sphere volume / container volume
+  double solid_fraction = 0.0;        // sphere volume / (container volume - obstacle volume)
   double mean_contacts = 0.0;         // touching neighbours per DE (gap <= 1e-3 R_min)
   double max_overlap_ratio = 0.0;     // largest overlap / smaller radius
   int removed_at_jamming = 0;         // DEs taken out because the target was above jamming

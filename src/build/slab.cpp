@@ -1,24 +1,37 @@
 #include "build/slab.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace demcrete {
 
+namespace {
+
+struct Layer {
+  int axis;  // 0: bars along x, 1: along y
+  double z;
+};
+
+std::vector<Layer> layers_of(const SlabParams& slab, const RebarLayout& layout) {
+  const double h = slab.size_m[2], r = layout.bar_radius_m;
+  // Along-x bars at cover + r, along-y bars at cover + 3r (resting on them), and
+  // the mirror images under the top face.
+  const double z_x = layout.cover_m + r, z_y = layout.cover_m + 3.0 * r;
+  return {{0, z_x}, {1, z_y}, {1, h - z_y}, {0, h - z_x}};
+}
+
+}  // namespace
+
 std::vector<Vec3> rebar_centres(const SlabParams& slab, const RebarLayout& layout, std::vector<CandidatePair>& pairs) {
-  const double lx = slab.size_m[0], ly = slab.size_m[1], h = slab.size_m[2];
+  const double lx = slab.size_m[0], ly = slab.size_m[1];
   const double r = layout.bar_radius_m;
   const double bar_length = 2.0 * r * layout.des_per_bar;
   if (bar_length > std::min(lx, ly)) throw std::invalid_argument("rebar: bars longer than the slab");
+  if (layout.cover_m + 4.0 * r > 0.5 * slab.size_m[2])
+    throw std::invalid_argument("rebar: the two grids of the faces overlap (cover + 2 bar diameters > half the thickness)");
   std::vector<Vec3> centres;
-  // Layer heights: along-x bars at cover + r, along-y bars at cover + 3r (resting on
-  // them), and the mirror images under the top face.
-  const double z_x = layout.cover_m + r, z_y = layout.cover_m + 3.0 * r;
-  const struct {
-    int axis;  // 0: bars along x, 1: along y
-    double z;
-  } layers[4] = {{0, z_x}, {1, z_y}, {0, h - z_x}, {1, h - z_y}};
-  for (const auto& layer : layers) {
+  for (const Layer& layer : layers_of(slab, layout)) {
     const double across = layer.axis == 0 ? ly : lx, along = layer.axis == 0 ? lx : ly;
     const double spacing = across / layout.bars_per_layer;
     for (int b = 0; b < layout.bars_per_layer; ++b) {
@@ -32,6 +45,92 @@ std::vector<Vec3> rebar_centres(const SlabParams& slab, const RebarLayout& layou
     }
   }
   return centres;
+}
+
+std::vector<double> rebar_layer_heights(const SlabParams& slab, const RebarLayout& layout) {
+  std::vector<double> z;
+  for (const Layer& layer : layers_of(slab, layout)) z.push_back(layer.z);
+  return z;
+}
+
+double reinforcement_pct_each_way_each_face(const SlabParams& slab, const RebarLayout& layout) {
+  // Bars along x cross a section of width Ly; 100 * n A_bar / (Ly H).
+  const double area = kPi * layout.bar_radius_m * layout.bar_radius_m;
+  return 100.0 * layout.bars_per_layer * area / (slab.size_m[1] * slab.size_m[2]);
+}
+
+SlabModel build_slab(const SlabParams& slab, const RebarParams& rebar, const PackingParams& pp, std::uint64_t seed,
+                     const std::string& cache_dir) {
+  SlabModel m;
+  std::vector<Vec3> bars;
+  if (rebar.enabled) bars = rebar_centres(slab, rebar, m.rebar_pairs);
+  const double rs = rebar.bar_radius_m;
+  // The concrete is packed around the bars: they are fixed obstacles of the packing.
+  PackingSpec spec;
+  spec.shape = PackingShape::Box;
+  spec.size_m = Vec3(slab.size_m[0], slab.size_m[1], slab.size_m[2]);
+  spec.r_min_m = pp.r_min_m;
+  spec.r_max_m = pp.r_max_m;
+  spec.seed = seed;
+  spec.target_fraction = pp.solid_fraction;
+  spec.obstacle_centres = bars;
+  spec.obstacle_radii.assign(bars.size(), rs);
+  m.packing = cached_packing(spec, cache_dir);
+
+  // Any concrete DE still overlapping a bar beyond the tolerance is taken out.
+  const std::size_t np = m.packing.centres.size(), nb = bars.size();
+  std::vector<Vec3> x(m.packing.centres);
+  std::vector<double> r(m.packing.radii);
+  x.insert(x.end(), bars.begin(), bars.end());
+  r.insert(r.end(), nb, rs);
+  std::vector<CandidatePair> pairs;
+  find_pairs(x, r, 1.0, 0.0, pairs);
+  std::vector<char> keep(np, 1);
+  for (const CandidatePair& c : pairs) {
+    if (c.first >= np || c.second < np) continue;  // concrete-steel pairs only
+    const double overlap = r[c.first] + r[c.second] - (x[c.second] - x[c.first]).norm();
+    const double ratio = overlap / std::min(r[c.first], r[c.second]);
+    if (ratio > kSlabOverlapTolerance) keep[c.first] = 0;
+  }
+  for (std::size_t k = 0; k < np; ++k) {
+    if (!keep[k]) {
+      ++m.removed_for_rebar;
+      continue;
+    }
+    m.centres.push_back(m.packing.centres[k]);
+    m.radii.push_back(m.packing.radii[k]);
+  }
+  for (const CandidatePair& c : pairs) {
+    if (c.first >= np || c.second < np || !keep[c.first]) continue;
+    const double overlap = r[c.first] + r[c.second] - (x[c.second] - x[c.first]).norm();
+    m.max_overlap_ratio = std::max(m.max_overlap_ratio, overlap / std::min(r[c.first], r[c.second]));
+  }
+
+  // Concrete first, then rebar; the bar pairs shift by the concrete count.
+  const std::size_t nc = m.centres.size();
+  m.n_concrete = nc;
+  m.n_rebar = nb;
+  m.material.assign(nc, Material::Concrete);
+  m.centres.insert(m.centres.end(), bars.begin(), bars.end());
+  m.radii.insert(m.radii.end(), nb, rs);
+  m.material.insert(m.material.end(), nb, Material::Steel);
+  for (CandidatePair& c : m.rebar_pairs) {
+    c.first += static_cast<Index>(nc);
+    c.second += static_cast<Index>(nc);
+  }
+  double concrete_volume = 0.0;
+  for (std::size_t k = 0; k < nc; ++k) concrete_volume += 4.0 / 3.0 * kPi * std::pow(m.radii[k], 3);
+  const double steel_volume = nb * 4.0 / 3.0 * kPi * rs * rs * rs;
+  m.concrete_solid_fraction = concrete_volume / (spec.size_m.prod() - steel_volume);
+
+  const double b = slab.fixed_border_m;
+  const Vec3 hi = spec.size_m;
+  m.fixed.resize(m.centres.size());
+  for (std::size_t k = 0; k < m.centres.size(); ++k) {
+    const Vec3& c = m.centres[k];
+    m.fixed[k] = c.x() < b || c.x() > hi.x() - b || c.y() < b || c.y() > hi.y() - b;
+  }
+  return m;
 }
 
 }  // namespace demcrete
