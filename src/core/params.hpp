@@ -52,16 +52,31 @@ struct MissileParams {             // [missile]
   NoseShape nose = NoseShape::Flat;
   double crh = 3.0;                // ogive calibre-radius-head
   double friction_deg = 20.0;
+  double standoff_m = 0.0;         // gap between the nose and the front face at t = 0 (0: in contact)
 };
 
 struct SlabParams {                // [slab]
   std::array<double, 3> size_m{1.46, 1.46, 0.208};
   double fixed_border_m = 0.10;
+  // Density of the slab's concrete as a whole (DEs and voids): the concrete DEs
+  // get bulk / solid fraction, so the slab weighs what the concrete does
+  // (docs/model.md). 0: the DEs keep concrete.density_kg_m3.
+  double bulk_density_kg_m3 = 2400.0;
+};
+
+// The rebar grids of the slab (SPEC 4, 5): two orthogonal layers near each face.
+struct RebarParams {               // [rebar]
+  bool enabled = true;             // false: plain concrete slab (thick-slab sweep)
+  int bars_per_layer = 32;         // per grid layer, evenly spread across the slab
+  int des_per_bar = 136;           // DEs of radius bar_radius_m, edge to edge
+  double bar_radius_m = 0.005;     // 10 mm bars
+  double cover_m = 0.02;           // concrete cover to the outer layer's bar surface
 };
 
 struct PackingParams {             // [packing]
   double r_min_m = 0.005;
   double r_max_m = 0.02;
+  double solid_fraction = 0.62;    // aimed at; lowered slightly by the builder where it jams
 };
 
 // A rigid plane with prescribed velocity (SPEC 1, 3.7).
@@ -121,6 +136,7 @@ struct Params {
   SteelParams steel;
   MissileParams missile;
   SlabParams slab;
+  RebarParams rebar;
   PackingParams packing;
   SimulationParams simulation;
   ParticlesParams particles;

@@ -348,12 +348,21 @@ const std::vector<Rule<Params>>& param_rules() {
                         {"ogive", NoseShape::Ogive}}));
     r.push_back(real("missile.crh", field(&P::missile, &Mis::crh), at_least(0.5)));
     r.push_back(real("missile.friction_deg", field(&P::missile, &Mis::friction_deg), angle_deg()));
+    r.push_back(real("missile.standoff_m", field(&P::missile, &Mis::standoff_m), non_negative()));
 
     r.push_back(vector("slab.size_m", field(&P::slab, &SlabParams::size_m), positive(), Direction::Any));
     r.push_back(real("slab.fixed_border_m", field(&P::slab, &SlabParams::fixed_border_m), non_negative()));
+    r.push_back(real("slab.bulk_density_kg_m3", field(&P::slab, &SlabParams::bulk_density_kg_m3), non_negative()));
+
+    r.push_back(boolean("rebar.enabled", field(&P::rebar, &RebarParams::enabled)));
+    r.push_back(integer("rebar.bars_per_layer", field(&P::rebar, &RebarParams::bars_per_layer), 1, 10000));
+    r.push_back(integer("rebar.des_per_bar", field(&P::rebar, &RebarParams::des_per_bar), 2, 1000000));
+    r.push_back(real("rebar.bar_radius_m", field(&P::rebar, &RebarParams::bar_radius_m), positive()));
+    r.push_back(real("rebar.cover_m", field(&P::rebar, &RebarParams::cover_m), non_negative()));
 
     r.push_back(real("packing.r_min_m", field(&P::packing, &PackingParams::r_min_m), positive()));
     r.push_back(real("packing.r_max_m", field(&P::packing, &PackingParams::r_max_m), positive()));
+    r.push_back(real("packing.solid_fraction", field(&P::packing, &PackingParams::solid_fraction), open_closed(0.0, 0.74)));
 
     r.push_back(text("particles.file", field(&P::particles, &ParticlesParams::file), Emptiness::Allowed,
                      "CSV path x,y,z,radius,vx,vy,vz,material,fixed, relative to the scenario"));

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <cmath>
+
 #include "core/simulation.hpp"
 
 namespace demcrete {
@@ -38,11 +40,14 @@ std::string data_array(const char* type, const std::string& name, int components
 
 }  // namespace
 
-void write_vtu(const std::string& path, const std::vector<Vec3>& points, const std::vector<std::uint32_t>& lines,
-               const std::vector<VtkField>& point_fields, const std::vector<VtkField>& cell_fields) {
+namespace {
+
+// Cells given by VTK connectivity, offsets and types (the common writer).
+void write_cells(const std::string& path, const std::vector<Vec3>& points, const std::vector<std::int64_t>& connectivity,
+                 const std::vector<std::int64_t>& offsets, const std::vector<std::uint8_t>& types,
+                 const std::vector<VtkField>& point_fields, const std::vector<VtkField>& cell_fields) {
   const std::size_t n_points = points.size();
-  const bool as_lines = !lines.empty();
-  const std::size_t n_cells = as_lines ? lines.size() / 2 : n_points;
+  const std::size_t n_cells = types.size();
   AppendedData data;
   std::string xml;
   xml += "<?xml version=\"1.0\"?>\n";
@@ -65,18 +70,6 @@ void write_vtu(const std::string& path, const std::vector<Vec3>& points, const s
     for (int a = 0; a < 3; ++a) xyz[3 * p + a] = points[p][a];
   xml += data_array("Float64", "Points", 3, data.add(xyz.data(), xyz.size() * sizeof(double)));
   xml += "</Points>\n<Cells>\n";
-  std::vector<std::int64_t> connectivity, offsets(n_cells);
-  std::vector<std::uint8_t> types(n_cells, as_lines ? 3 : 1);  // VTK_LINE, VTK_VERTEX
-  if (as_lines) {
-    connectivity.assign(lines.begin(), lines.end());
-    for (std::size_t c = 0; c < n_cells; ++c) offsets[c] = static_cast<std::int64_t>(2 * (c + 1));
-  } else {
-    connectivity.resize(n_points);
-    for (std::size_t c = 0; c < n_cells; ++c) {
-      connectivity[c] = static_cast<std::int64_t>(c);
-      offsets[c] = static_cast<std::int64_t>(c + 1);
-    }
-  }
   xml += data_array("Int64", "connectivity", 1, data.add(connectivity.data(), connectivity.size() * sizeof(std::int64_t)));
   xml += data_array("Int64", "offsets", 1, data.add(offsets.data(), offsets.size() * sizeof(std::int64_t)));
   xml += data_array("UInt8", "types", 1, data.add(types.data(), types.size()));
@@ -87,6 +80,74 @@ void write_vtu(const std::string& path, const std::vector<Vec3>& points, const s
   out.write(data.bytes().data(), static_cast<std::streamsize>(data.bytes().size()));
   out << "\n</AppendedData>\n</VTKFile>\n";
   if (!out) throw std::runtime_error("error while writing " + path);
+}
+
+}  // namespace
+
+void write_vtu(const std::string& path, const std::vector<Vec3>& points, const std::vector<std::uint32_t>& lines,
+               const std::vector<VtkField>& point_fields, const std::vector<VtkField>& cell_fields) {
+  const bool as_lines = !lines.empty();
+  const std::size_t n_cells = as_lines ? lines.size() / 2 : points.size();
+  std::vector<std::int64_t> connectivity, offsets(n_cells);
+  std::vector<std::uint8_t> types(n_cells, as_lines ? 3 : 1);  // VTK_LINE, VTK_VERTEX
+  if (as_lines) {
+    connectivity.assign(lines.begin(), lines.end());
+    for (std::size_t c = 0; c < n_cells; ++c) offsets[c] = static_cast<std::int64_t>(2 * (c + 1));
+  } else {
+    connectivity.resize(n_cells);
+    for (std::size_t c = 0; c < n_cells; ++c) {
+      connectivity[c] = static_cast<std::int64_t>(c);
+      offsets[c] = static_cast<std::int64_t>(c + 1);
+    }
+  }
+  write_cells(path, points, connectivity, offsets, types, point_fields, cell_fields);
+}
+
+void write_body_vtu(const std::string& path, const RigidBody& body, int segments) {
+  // Rings of points along the body axis (body frame), joined by quads; the
+  // tail and a flat nose are closed by polygons, a hemispherical nose by rings
+  // converging on its tip.
+  std::vector<Vec3> local;
+  std::vector<double> ring_z, ring_r;
+  ring_z = {body.tail_z, body.nose_base_z};
+  ring_r = {body.radius, body.radius};
+  if (body.nose == NoseShape::Hemispherical) {
+    const int n_cap = std::max(2, segments / 4);
+    for (int k = 1; k < n_cap; ++k) {
+      const double a = 0.5 * kPi * k / n_cap;
+      ring_z.push_back(body.nose_base_z + body.radius * std::sin(a));
+      ring_r.push_back(body.radius * std::cos(a));
+    }
+  }
+  for (std::size_t ring = 0; ring < ring_z.size(); ++ring)
+    for (int s = 0; s < segments; ++s) {
+      const double a = 2.0 * kPi * s / segments;
+      local.push_back(Vec3(ring_r[ring] * std::cos(a), ring_r[ring] * std::sin(a), ring_z[ring]));
+    }
+  std::vector<std::int64_t> connectivity, offsets;
+  std::vector<std::uint8_t> types;
+  auto at = [segments](std::size_t ring, int s) { return static_cast<std::int64_t>(ring * segments + (s % segments)); };
+  auto close = [&](std::uint8_t type) {
+    types.push_back(type);
+    offsets.push_back(static_cast<std::int64_t>(connectivity.size()));
+  };
+  for (std::size_t ring = 0; ring + 1 < ring_z.size(); ++ring)
+    for (int s = 0; s < segments; ++s) {
+      connectivity.insert(connectivity.end(), {at(ring, s), at(ring, s + 1), at(ring + 1, s + 1), at(ring + 1, s)});
+      close(9);  // VTK_QUAD
+    }
+  for (int s = segments - 1; s >= 0; --s) connectivity.push_back(at(0, s));
+  close(7);  // VTK_POLYGON: the tail
+  const std::size_t last = ring_z.size() - 1;
+  for (int s = 0; s < segments; ++s) connectivity.push_back(at(last, s));
+  close(7);  // the flat nose, or the small ring next to the hemisphere's tip
+  std::vector<Vec3> points;
+  points.reserve(local.size());
+  for (const Vec3& q : local) points.push_back(body.position + body.orientation * q);
+  VtkField velocity{"velocity_m_s", 3, {}};
+  for (std::size_t p = 0; p < points.size(); ++p)
+    for (int a = 0; a < 3; ++a) velocity.values.push_back(body.velocity[a]);
+  write_cells(path, points, connectivity, offsets, types, {velocity}, {});
 }
 
 void write_particles_vtu(const std::string& path, const Simulation& sim, const std::vector<VtkField>& extra) {

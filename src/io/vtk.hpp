@@ -10,6 +10,7 @@
 namespace demcrete {
 
 class Simulation;
+struct RigidBody;
 
 // A named per-point or per-cell field: 1 or 3 components.
 struct VtkField {
@@ -28,6 +29,9 @@ void write_particles_vtu(const std::string& path, const Simulation& sim, const s
 
 // Links (interactions that carry cohesion or were cohesive) as lines with state and normal force.
 void write_links_vtu(const std::string& path, const Simulation& sim);
+
+// The surface of a rigid body (the missile) as quads and polygons, with its velocity.
+void write_body_vtu(const std::string& path, const RigidBody& body, int segments = 48);
 
 // Index of snapshots: each entry (time, file relative to the .pvd, part).
 struct PvdEntry {

@@ -2,36 +2,47 @@
 
 namespace demcrete {
 
-// Until the impact scenario lands (issue 5), the default is a small generic run:
-// a cohesive FCC concrete block thrown at 20 m/s onto a rigid floor.
+// The embedded default (SPEC 7): impact-reference, the CEA-EDF slab of the
+// paper hit at 151 m/s. examples/impact-reference.toml holds the same text.
 const std::string& default_scenario_toml() {
-  static const std::string text = R"(
+  static const std::string text = R"(# impact-reference (SPEC 5): the CEA-EDF reference slab, 1.46 x 1.46 x 0.208 m,
+# four rebar grids of 32 bars of 10 mm (17,408 steel DEs), lateral borders fixed
+# over 10 cm, a flat-nosed rigid missile of 34.5 kg and 0.278 m at 151 m/s
+# starting against the front face. Every other key keeps its calibrated default.
 [simulation]
-type = "free"
-name = "block-drop"
-duration_s = 0.004
-damping = 0.0
-gravity = [0.0, 0.0, -9.81]
-cohesive = true
+type = "impact"
+name = "impact-reference"
+duration_s = 0.011
+damping = 0.1
+dt_safety = 0.5         # half the stability bound: docs/model.md (0.25 changes the penetration by 0.1 %)
+seed = 1
 
-[particles]
-fcc_block_m = [0.2, 0.2, 0.2]
-fcc_radius_m = 0.01
-fcc_velocity_m_s = [0.0, 0.0, -20.0]
+[slab]
+size_m = [1.46, 1.46, 0.208]
+fixed_border_m = 0.10
 
-[concrete]
-interaction_range = 1.2
+[rebar]
+bars_per_layer = 32
+des_per_bar = 136
+bar_radius_m = 0.005
+cover_m = 0.02
 
-[[walls]]
-point_m = [0.0, 0.0, -0.0005]
-normal = [0.0, 0.0, 1.0]
+[packing]
+r_min_m = 0.005
+r_max_m = 0.02
+
+[missile]
+mass_kg = 34.5
+diameter_m = 0.278
+velocity_m_s = 151.0
+nose = "flat"
 friction_deg = 20.0
 )";
   return text;
 }
 
 const std::string& default_scenario_label() {
-  static const std::string label = "block-drop";
+  static const std::string label = "impact-reference";
   return label;
 }
 

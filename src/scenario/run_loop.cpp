@@ -113,7 +113,7 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
   if (!series) throw std::runtime_error("cannot write " + (out / "series.csv").string());
   for (std::size_t c = 0; c < control.columns.size(); ++c) series << (c ? "," : "") << control.columns[c].header;
   series << "\n";
-  std::vector<PvdEntry> particle_snapshots, link_snapshots;
+  std::vector<PvdEntry> particle_snapshots, link_snapshots, body_snapshots;
   const bool vtk = control.vtk_every > 0;
   if (vtk) fs::create_directories(out / "vtk");
 
@@ -141,6 +141,13 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
     link_snapshots.push_back({sim.time, "links_" + stem + ".vtu", 0});
     write_pvd((out / "vtk" / "particles.pvd").string(), particle_snapshots);
     write_pvd((out / "vtk" / "links.pvd").string(), link_snapshots);
+    // Rigid bodies (the missile): one surface per body, parts of one .pvd.
+    for (std::size_t b = 0; b < sim.bodies.size(); ++b) {
+      const std::string file = fmt::format("body{}_{}.vtu", b, stem);
+      write_body_vtu((out / "vtk" / file).string(), sim.bodies[b]);
+      body_snapshots.push_back({sim.time, file, static_cast<int>(b)});
+    }
+    if (!sim.bodies.empty()) write_pvd((out / "vtk" / "bodies.pvd").string(), body_snapshots);
   };
 
   const double start = omp_get_wtime();
@@ -152,6 +159,7 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
     sim.step();
     const bool last = s == control.steps;
     bool stop = false;
+    if (control.observe) control.observe(sim);
     if (control.stop) stop = control.stop(sim, result.stop_reason);
     if (s % control.series_every == 0 || last || stop) sample();
     if (vtk && (s % control.vtk_every == 0 || last || stop)) snapshot();

@@ -35,6 +35,8 @@ struct LoopControl {
   // Called after each step; returns true to stop early (and says why in `reason`).
   // May also change the loading (wall velocities) between phases.
   std::function<bool(Simulation&, std::string& reason)> stop;
+  // Called after each step, before the stop test (e.g. to write sections at given times).
+  std::function<void(const Simulation&)> observe;
   // Extra per-DE fields for the VTK snapshots (e.g. damage).
   std::function<std::vector<struct VtkField>(const Simulation&)> particle_fields;
 };

@@ -4,6 +4,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "build/packing.hpp"
 #include "core/simulation.hpp"
 #include "io/scenario.hpp"
 #include "scenario/run_loop.hpp"
@@ -26,6 +27,14 @@ std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario);
 // simulation.type = "uniaxial" / "hydrostatic": the calibration tests (SPEC 5).
 std::unique_ptr<PreparedRun> prepare_uniaxial(const Scenario& scenario);
 std::unique_ptr<PreparedRun> prepare_hydrostatic(const Scenario& scenario);
+
+// simulation.type = "impact": the missile on the reinforced slab (SPEC 5, 6).
+std::unique_ptr<PreparedRun> prepare_impact(const Scenario& scenario);
+
+// One line about a packing (size, solid fraction, built or cached), and its
+// report for summary.json (solid fraction, contacts, radius histogram).
+void print_packing(const Packing& packing);
+nlohmann::json packing_report(const Packing& packing, const PackingParams& pp);
 
 // Final DE state in the import format (SPEC 4).
 void write_final_csv(const std::string& path, const Simulation& sim);

@@ -12,18 +12,6 @@
 
 namespace demcrete {
 
-namespace {
-
-Packing specimen_packing(const Params& p, PackingShape shape, const Vec3& size) {
-  PackingSpec spec;
-  spec.shape = shape;
-  spec.size_m = size;
-  spec.r_min_m = p.packing.r_min_m;
-  spec.r_max_m = p.packing.r_max_m;
-  spec.seed = static_cast<std::uint64_t>(p.simulation.seed);
-  return cached_packing(spec, default_packing_cache());
-}
-
 void print_packing(const Packing& packing) {
   std::printf("packing: %zu DEs, solid fraction %.4f, %.2f contacts per DE, %s in %.1f s (%s)\n", packing.centres.size(),
               packing.solid_fraction, packing.mean_contacts, packing.from_cache ? "read from the cache" : "built",
@@ -44,6 +32,19 @@ nlohmann::json packing_report(const Packing& packing, const PackingParams& pp) {
           {"r_min_m", pp.r_min_m},                       {"r_max_m", pp.r_max_m},
           {"radius_histogram", {{"edges_m", edges}, {"counts", counts}}},
           {"build_s", packing.build_s},                  {"from_cache", packing.from_cache}};
+}
+
+namespace {
+
+Packing specimen_packing(const Params& p, PackingShape shape, const Vec3& size) {
+  PackingSpec spec;
+  spec.shape = shape;
+  spec.size_m = size;
+  spec.r_min_m = p.packing.r_min_m;
+  spec.r_max_m = p.packing.r_max_m;
+  spec.seed = static_cast<std::uint64_t>(p.simulation.seed);
+  spec.target_fraction = p.packing.solid_fraction;
+  return cached_packing(spec, default_packing_cache());
 }
 
 void add_concrete(Simulation& sim, const Packing& packing) {

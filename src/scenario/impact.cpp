@@ -1,0 +1,348 @@
+// The missile impact on the reinforced slab (SPEC 5, 6; issue 5): the slab
+// builder's concrete and rebar, the lateral borders fixed, the rigid missile
+// starting against the front face (top, z = H) and moving along -z.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/core.h>
+#include <fstream>
+#include <stdexcept>
+
+#include "analysis/formulae.hpp"
+#include "analysis/link_statistics.hpp"
+#include "build/slab.hpp"
+#include "core/error.hpp"
+#include "scenario/scenarios.hpp"
+
+namespace demcrete {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Times of the mid-plane sections (the paper's Figs. 12, 13).
+constexpr double kSectionTimes[] = {0.35e-3, 0.5e-3};
+constexpr double kDefaultDuration = 0.011;     // s, the paper's 11 ms
+constexpr double kVtkInterval = 0.5e-3;        // s between VTK snapshots by default
+constexpr double kSeriesInterval = 5e-6;       // s between series rows by default
+constexpr double kRestFraction = 0.01;         // of V0: the missile counts as at rest below it
+constexpr double kRestWindow = 1e-3;           // s at rest (or moving back) before the run stops
+
+class ImpactRun : public PreparedRun {
+ public:
+  explicit ImpactRun(const Scenario& scenario) {
+    sim_.params = scenario.params;
+    Params& p = sim_.params;
+    p.simulation.cohesive = true;
+    const std::string& file = scenario.file;
+    const SlabParams& slab = p.slab;
+    const double lx = slab.size_m[0], ly = slab.size_m[1], h = slab.size_m[2];
+    if (2.0 * slab.fixed_border_m >= std::min(lx, ly))
+      throw InputError(file, 0, fmt::format("slab.fixed_border_m = {} leaves no free slab between the fixed borders of a "
+                                            "{} x {} m slab; expected < {}", slab.fixed_border_m, lx, ly,
+                                            0.5 * std::min(lx, ly)));
+    if (p.missile.diameter_m >= std::min(lx, ly) - 2.0 * slab.fixed_border_m)
+      throw InputError(file, 0, fmt::format("missile.diameter_m = {} is not smaller than the free part of the slab "
+                                            "({} m between the fixed borders)", p.missile.diameter_m,
+                                            std::min(lx, ly) - 2.0 * slab.fixed_border_m));
+    if (p.missile.nose == NoseShape::Ogive)
+      throw InputError(file, 0, "missile.nose = \"ogive\" has no contact surface yet; expected \"flat\" or \"hemispherical\"");
+    if (h < 4.0 * p.packing.r_max_m)
+      throw InputError(file, 0, fmt::format("slab.size_m thickness {} m is under 4 packing.r_max_m", h));
+    if (p.rebar.enabled) {
+      const RebarParams& rb = p.rebar;
+      if (2.0 * rb.bar_radius_m * rb.des_per_bar > std::min(lx, ly))
+        throw InputError(file, 0, fmt::format("rebar bars of {} DEs of radius {} m are {} m long, longer than the slab",
+                                              rb.des_per_bar, rb.bar_radius_m, 2.0 * rb.bar_radius_m * rb.des_per_bar));
+      if (rb.cover_m + 4.0 * rb.bar_radius_m > 0.5 * h)
+        throw InputError(file, 0, fmt::format("rebar.cover_m + two bar diameters ({} m) exceed half the slab thickness",
+                                              rb.cover_m + 4.0 * rb.bar_radius_m));
+    }
+
+    model_ = build_slab(slab, p.rebar, p.packing, static_cast<std::uint64_t>(p.simulation.seed), default_packing_cache());
+    // The concrete DEs' density: the slab's bulk density over the solid fraction.
+    concrete_density_ = slab.bulk_density_kg_m3 > 0.0 && model_.concrete_solid_fraction > 0.0
+                            ? slab.bulk_density_kg_m3 / model_.concrete_solid_fraction
+                            : p.concrete.density_kg_m3;
+    sim_.particles.reserve(model_.centres.size());
+    for (std::size_t k = 0; k < model_.centres.size(); ++k) {
+      const bool steel = model_.material[k] == Material::Steel;
+      sim_.particles.add(model_.centres[k], model_.radii[k], steel ? p.steel.density_kg_m3 : concrete_density_,
+                         model_.material[k], model_.fixed[k] != 0);
+    }
+    sim_.rebar_pairs = model_.rebar_pairs;
+
+    // The missile: axis along -z through the slab centre, its nose against the
+    // highest DE under it (plus the stand-off).
+    RigidBody missile = make_missile(p.missile);
+    missile.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(kPi, Vec3::UnitX()));
+    const Vec3 centre(0.5 * lx, 0.5 * ly, 0.0);
+    double top = -1e300, bottom = 1e300;
+    for (std::size_t k = 0; k < model_.centres.size(); ++k) {
+      const Vec3& x = model_.centres[k];
+      bottom = std::min(bottom, x.z() - model_.radii[k]);
+      if (std::hypot(x.x() - centre.x(), x.y() - centre.y()) < missile.radius + model_.radii[k])
+        top = std::max(top, x.z() + model_.radii[k]);
+    }
+    if (top < -1e299) top = h;
+    face_z_ = top + p.missile.standoff_m;
+    rear_z_ = bottom;
+    const double tip_local = missile.nose == NoseShape::Flat ? missile.nose_base_z : missile.nose_base_z + missile.radius;
+    missile.position = Vec3(centre.x(), centre.y(), face_z_ + tip_local);
+    missile.velocity = Vec3(0.0, 0.0, -p.missile.velocity_m_s);
+    direction_ = -Vec3::UnitZ();
+    missile_length_ = tip_local - missile.tail_z;
+    sim_.bodies.push_back(missile);
+    tip0_ = sim_.bodies[0].nose_tip();
+    thickness_ = face_z_ - p.missile.standoff_m - rear_z_;
+  }
+
+  double penetration() const { return (sim_.bodies[0].nose_tip() - tip0_).dot(direction_) - sim_.params.missile.standoff_m; }
+  double missile_velocity() const { return sim_.bodies[0].velocity.dot(direction_); }
+  // Force of the slab on the missile against its motion (> 0 when it brakes).
+  double missile_force() const { return -sim_.bodies[0].force.dot(direction_); }
+
+  nlohmann::json run(const RunSettings& settings) override {
+    const Params& p = sim_.params;
+    if (!settings.quiet) {
+      print_packing(model_.packing);
+      std::printf("slab: %zu concrete DEs (%zu taken out: overlapping a bar), %zu rebar DEs, "
+                  "%zu fixed; concrete solid fraction %.4f, DE density %.0f kg/m3\n",
+                  model_.n_concrete, model_.removed_for_rebar, model_.n_rebar,
+                  static_cast<std::size_t>(std::count(model_.fixed.begin(), model_.fixed.end(), 1)),
+                  model_.concrete_solid_fraction, concrete_density_);
+    }
+    sim_.initialise();
+    const SimulationParams& sp = p.simulation;
+    const auto default_steps = static_cast<std::int64_t>(std::ceil(kDefaultDuration / sim_.dt - 1e-9));
+    LoopControl control = loop_control(sp, sim_.dt, default_steps, 1, 1);
+    if (sp.series_every <= 0)
+      control.series_every = std::max<std::int64_t>(1, std::llround(kSeriesInterval / sim_.dt));
+    if (sp.vtk_every == 0) control.vtk_every = std::max<std::int64_t>(1, std::llround(kVtkInterval / sim_.dt));
+    control.columns.push_back({"t_s", [](const Simulation& s) { return s.time; }});
+    control.columns.push_back({"penetration_m", [this](const Simulation&) { return penetration(); }});
+    control.columns.push_back({"missile_velocity_m_s", [this](const Simulation&) { return missile_velocity(); }});
+    control.columns.push_back({"missile_force_n", [this](const Simulation&) { return missile_force(); }});
+    control.columns.push_back({"missile_kinetic_energy_j", [](const Simulation& s) {
+                                 const RigidBody& b = s.bodies[0];
+                                 return 0.5 * b.mass * b.velocity.squaredNorm();
+                               }});
+    control.columns.push_back({"missile_contacts", [](const Simulation& s) {
+                                 double n = 0;
+                                 for (const BodyContact& c : s.body_contacts) n += c.normal_force < 0.0;
+                                 return n;
+                               }});
+    add_standard_outputs(control, true);
+
+    const fs::path out(settings.out_dir);
+    fs::create_directories(out / "sections");
+    std::size_t next_section = 0;
+    control.observe = [&](const Simulation& s) {
+      const double pen = penetration();
+      if (pen > max_penetration_) {
+        max_penetration_ = pen;
+        time_of_max_penetration_ = s.time;
+      }
+      if (s.step_count % control.series_every == 0) track_fractions(s);
+      while (next_section < std::size(kSectionTimes) && s.time >= kSectionTimes[next_section] - 0.5 * s.dt) {
+        write_section(out / "sections", kSectionTimes[next_section]);
+        ++next_section;
+      }
+    };
+    // Early stop: the missile has been at rest or moving back (velocity along its
+    // axis under 1 % of V0) for kRestWindow, so it does not come back (the
+    // concrete it pushed may still be moving away), or it has perforated and
+    // its tail is past the rear face.
+    control.stop = [this](Simulation& s, std::string& reason) {
+      const double v = missile_velocity();
+      if (v > kRestFraction * sim_.params.missile.velocity_m_s) {
+        rest_since_ = -1.0;
+      } else if (rest_since_ < 0.0) {
+        rest_since_ = s.time;
+      } else if (s.time - rest_since_ >= kRestWindow) {
+        reason = fmt::format("the missile came to rest at {:.4g} mm (velocity {:.3g} m/s since t = {:.4g} ms)",
+                             1e3 * penetration(), v, 1e3 * rest_since_);
+        return true;
+      }
+      if (penetration() > thickness_ + missile_length_ + 2.0 * sim_.params.packing.r_max_m) {
+        reason = fmt::format("the missile perforated and left the slab (t = {:.4g} ms)", 1e3 * s.time);
+        return true;
+      }
+      return false;
+    };
+    const LoopResult loop = run_loop(sim_, control, settings);
+    track_fractions(sim_);
+    write_section(out / "sections", -1.0);
+    write_final_csv((out / "final.csv").string(), sim_);
+    write_damage_csv((out / "damage.csv").string());
+
+    nlohmann::json j = standard_summary(sim_, loop, p.simulation.name, "impact");
+    summarise(j);
+    j["packing"] = packing_report(model_.packing, p.packing);
+    if (!settings.quiet) {
+      std::fputs(performance_report(sim_, loop).c_str(), stdout);
+      const bool perforated = j["perforated"];
+      std::printf("impact: %s; residual velocity %.4g m/s; maximum penetration %.4g mm of %.4g mm; "
+                  "links in hardening max %.3g %% (ever %.3g %%), in tension max %.3g %%, broken %.3g %%; "
+                  "wall time %.1f s\n",
+                  perforated ? "PERFORATED" : "not perforated", static_cast<double>(j["residual_velocity_m_s"]),
+                  1e3 * max_penetration_, 1e3 * thickness_, 100.0 * hardening_max_,
+                  100.0 * static_cast<double>(j["hardening_fraction_ever"]), 100.0 * tension_max_,
+                  100.0 * static_cast<double>(j["broken_fraction"]), loop.wall_s);
+      if (!loop.stop_reason.empty()) std::printf("stopped early: %s\n", loop.stop_reason.c_str());
+    }
+    return j;
+  }
+
+ private:
+  void track_fractions(const Simulation& s) {
+    const LinkStatistics st = link_statistics(s);
+    const double hardening = st.fraction(st.hardening()), tension = st.fraction(st.in_tension);
+    if (hardening > hardening_max_) {
+      hardening_max_ = hardening;
+      time_of_hardening_max_ = s.time;
+    }
+    if (tension > tension_max_) {
+      tension_max_ = tension;
+      time_of_tension_max_ = s.time;
+    }
+    final_stats_ = st;
+  }
+
+  // The DEs cut by the mid-plane y = Ly/2 and the links whose midpoint lies
+  // within r_max of it, at time t (t < 0: the end of the run).
+  void write_section(const fs::path& dir, double t) const {
+    const std::string tag = t < 0 ? std::string("final") : fmt::format("t{:.3f}ms", 1e3 * t);
+    const double y_mid = 0.5 * sim_.params.slab.size_m[1];
+    const ParticleStore& P = sim_.particles;
+    const std::vector<double> damage = damage_per_de(sim_);
+    std::ofstream des(dir / ("des_" + tag + ".csv"));
+    des << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << "\n";
+    des << "x_m,y_m,z_m,radius_m,material,damage,speed_m_s\n";
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      if (std::fabs(P.position[k].y() - y_mid) > P.radius[k]) continue;
+      des << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", P.position[k].x(), P.position[k].y(),
+                         P.position[k].z(), P.radius[k], material_name(P.material[k]), damage[k],
+                         P.velocity[k].norm());
+    }
+    const InteractionStore& s = sim_.interactions;
+    const double band = sim_.params.packing.r_max_m;
+    std::ofstream links(dir / ("links_" + tag + ".csv"));
+    links << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << " band_m=" << band << "\n";
+    links << "x_m,z_m,state,ever_hardened,normal_force_n,steel\n";
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const LinkHistory& hist = s.history[k];
+      if (!(hist.flags & (kWasCohesive | kWasSteel))) continue;
+      const Vec3 mid = 0.5 * (P.position[s.first[k]] + P.position[s.second[k]]);
+      if (std::fabs(mid.y() - y_mid) > band) continue;
+      links << fmt::format("{:.6g},{:.6g},{},{},{:.6g},{}\n", mid.x(), mid.z(), link_state_name(hist.state),
+                           (hist.flags & kEverHardened) ? 1 : 0, s.normal_force[k], (hist.flags & kWasSteel) ? 1 : 0);
+    }
+  }
+
+  void write_damage_csv(const std::string& path) const {
+    const std::vector<double> damage = damage_per_de(sim_);
+    std::ofstream f(path);
+    f << "damage\n";
+    for (double d : damage) f << fmt::format("{:.6g}\n", d);
+  }
+
+  void summarise(nlohmann::json& j) const {
+    const Params& p = sim_.params;
+    const double v_end = missile_velocity();
+    const bool perforated = max_penetration_ >= thickness_;
+    j["concrete_law"] = p.concrete.law == ConcreteLaw::Hardening ? "hardening" : "brittle";
+    j["max_penetration_m"] = max_penetration_;
+    j["time_of_max_penetration_s"] = time_of_max_penetration_;
+    j["perforated"] = perforated;
+    j["residual_velocity_m_s"] = perforated ? std::max(0.0, v_end) : 0.0;
+    j["missile_final_velocity_m_s"] = v_end;
+    j["final_penetration_m"] = penetration();
+    j["hardening_fraction_max"] = hardening_max_;
+    j["time_of_hardening_fraction_max_s"] = time_of_hardening_max_;
+    j["hardening_fraction_ever"] = final_stats_.fraction(final_stats_.ever_hardened);
+    j["tension_fraction_max"] = tension_max_;
+    j["time_of_tension_fraction_max_s"] = time_of_tension_max_;
+    j["broken_fraction"] = final_stats_.fraction(final_stats_.broken);
+    j["n_concrete_links_initial"] = final_stats_.initial_cohesive;
+
+    // Concrete thrown out beyond either face by more than the largest radius.
+    double scabbed = 0.0, spalled = 0.0;
+    const ParticleStore& P = sim_.particles;
+    for (std::size_t k = 0; k < P.size(); ++k) {
+      if (P.material[k] != Material::Concrete) continue;
+      if (P.position[k].z() < rear_z_ - p.packing.r_max_m) scabbed += P.mass[k];
+      if (P.position[k].z() > face_z_ - p.missile.standoff_m + p.packing.r_max_m) spalled += P.mass[k];
+    }
+    j["scabbed_mass_kg"] = scabbed;
+    j["spalled_mass_kg"] = spalled;
+
+    const RigidBody& m = sim_.bodies[0];
+    j["missile"] = {{"mass_kg", m.mass},
+                    {"diameter_m", 2.0 * m.radius},
+                    {"length_m", missile_length_},
+                    {"nose", p.missile.nose == NoseShape::Flat ? "flat" : "hemispherical"},
+                    {"velocity_m_s", p.missile.velocity_m_s},
+                    {"kinetic_energy_initial_j", 0.5 * m.mass * p.missile.velocity_m_s * p.missile.velocity_m_s},
+                    {"kinetic_energy_final_j", 0.5 * m.mass * m.velocity.squaredNorm()}};
+    const double reinforcement = p.rebar.enabled ? reinforcement_pct_each_way_each_face(p.slab, p.rebar) : 0.0;
+    const std::vector<double> layers = p.rebar.enabled ? rebar_layer_heights(p.slab, p.rebar) : std::vector<double>{};
+    std::vector<double> layer_depths;  // from the front face, for the penetration plot
+    for (double z : layers) layer_depths.push_back(face_z_ - p.missile.standoff_m - z);
+    j["slab"] = {{"size_m", p.slab.size_m},
+                 {"thickness_m", thickness_},
+                 {"n_concrete_des", model_.n_concrete},
+                 {"n_rebar_des", model_.n_rebar},
+                 {"n_fixed_des", std::count(model_.fixed.begin(), model_.fixed.end(), 1)},
+                 {"concrete_removed_for_rebar", model_.removed_for_rebar},
+                 {"concrete_solid_fraction", model_.concrete_solid_fraction},
+                 {"concrete_de_density_kg_m3", concrete_density_},
+                 {"concrete_bulk_density_kg_m3", concrete_density_ * model_.concrete_solid_fraction},
+                 {"max_concrete_steel_overlap_ratio", model_.max_overlap_ratio},
+                 {"reinforcement_pct_each_way_each_face", reinforcement},
+                 {"rebar_layer_depths_m", layer_depths},
+                 {"rebar_cover_m", p.rebar.enabled ? p.rebar.cover_m : 0.0}};
+
+    // The design formulae for this missile and slab (SPEC 8), with f_c = 40 MPa,
+    // the calibration target of the concrete.
+    LiChenInput lc;
+    lc.mass_kg = m.mass;
+    lc.velocity_m_s = p.missile.velocity_m_s;
+    lc.diameter_m = 2.0 * m.radius;
+    lc.density_kg_m3 = p.concrete.density_kg_m3;
+    lc.nose = p.missile.nose;
+    const LiChenResult li = li_chen_penetration(lc);
+    FullardInput fu;
+    fu.mass_kg = m.mass;
+    fu.diameter_m = 2.0 * m.radius;
+    fu.thickness_m = thickness_;
+    fu.density_kg_m3 = p.concrete.density_kg_m3;
+    fu.reinforcement_pct = reinforcement;
+    j["formulae"] = {{"fc_pa", lc.fc_pa},
+                     {"li_chen_x_m", li.x_m},
+                     {"li_chen_x_over_d", li.x_over_d},
+                     {"li_chen_branch", li.branch},
+                     {"fullard_ballistic_limit_m_s", fullard_ballistic_limit_m_s(fu)},
+                     {"reinforcement_pct", reinforcement}};
+  }
+
+  Simulation sim_;
+  SlabModel model_;
+  Vec3 tip0_ = Vec3::Zero();
+  Vec3 direction_ = -Vec3::UnitZ();
+  double concrete_density_ = 0.0;  // kg/m^3, of the concrete DEs
+  double face_z_ = 0.0, rear_z_ = 0.0, thickness_ = 0.0, missile_length_ = 0.0;
+  double rest_since_ = -1.0;  // s, time since which the missile has been at rest (< 0: moving)
+  double max_penetration_ = 0.0, time_of_max_penetration_ = 0.0;
+  double hardening_max_ = 0.0, time_of_hardening_max_ = 0.0;
+  double tension_max_ = 0.0, time_of_tension_max_ = 0.0;
+  LinkStatistics final_stats_;
+};
+
+}  // namespace
+
+std::unique_ptr<PreparedRun> prepare_impact(const Scenario& scenario) { return std::make_unique<ImpactRun>(scenario); }
+
+}  // namespace demcrete
