@@ -10,6 +10,9 @@ OUT/vtk/particles.pvd, and writes PNGs into OUT/plots/:
   stress_strain.png, lateral_strain.png            uniaxial
   mean_stress_volumetric_strain.png                hydrostatic
   penetration.png, missile_velocity.png, missile_force.png   impact
+  link_fractions.png                  impact, with the link fractions
+  section_links_<tag>.png             impact, one per OUT/sections/links_<tag>.csv
+  slab_final.png                      impact, from OUT/final.csv and OUT/damage.csv
   damage_section.png                  when the last snapshot has a damage field
 Prints one line "plots: <files>" (nothing with --quiet). A plot that cannot be
 made gives a warning on stderr and the others are still made (exit 0). Without
@@ -330,27 +333,418 @@ def plot_time_curve(series, column, title, ylabel, scale, path, marks=()):
     save(fig, path)
 
 
-def plot_impact(series, summary, name, plots_dir, made):
+def nested(summary, *keys):
+    """summary[k1][k2]... or None when a level is missing."""
+    value = summary
+    for key in keys:
+        if not isinstance(value, dict) or key not in value:
+            return None
+        value = value[key]
+    return value
+
+
+def nested_number(summary, *keys):
+    """A finite number at summary[k1][k2]..., else None."""
+    value = nested(summary, *keys)
+    ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    return float(value) if ok else None
+
+
+def concrete_law(summary):
+    """The concrete law of a run ("hardening", "brittle") when its summary names it, else None."""
+    for keys in (("concrete_law",), ("concrete", "law"), ("law",), ("parameters", "concrete.law"),
+                 ("parameters", "concrete", "law"), ("params", "concrete", "law")):
+        value = nested(summary, *keys)
+        if isinstance(value, str) and value:
+            return value
+    return None
+
+
+def slab_geometry(summary):
+    """(thickness H, [Lx, Ly, Lz] or None, rebar layer depths from the impact face) from the summary."""
+    size = nested(summary, "slab", "size_m")
+    if not (isinstance(size, list) and len(size) == 3
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in size)):
+        size = None
+    thickness = nested_number(summary, "slab", "thickness_m")
+    if thickness is None and size is not None:
+        thickness = float(size[2])
+    depths = nested(summary, "slab", "rebar_layer_depths_m")
+    depths = sorted(float(d) for d in depths if isinstance(d, (int, float)) and not isinstance(d, bool)) \
+        if isinstance(depths, list) else []
+    return thickness, ([float(v) for v in size] if size is not None else None), depths
+
+
+def impact_tag(summary):
     perforated = summary.get("perforated")
-    tag = "" if perforated is None else (" (perforated)" if perforated else " (not perforated)")
-    jobs = []
+    return "" if perforated is None else (" (perforated)" if perforated else " (not perforated)")
+
+
+def plot_penetration(series, summary, name, path):
+    """Penetration (mm) versus time (ms), depth axis pointing down into the slab, with the
+    impact and rear faces, the rebar layers' axes and the Li & Chen depth (the paper's Fig. 9)."""
+    t, pen = need(series, "t_s", "penetration_m")
+    thickness, _, depths = slab_geometry(summary)
+    fig, ax = new_figure(f"{name}: missile penetration{impact_tag(summary)}", size=(8.5, 5.5))
+    ax.plot(t * 1e3, pen * 1e3, color="tab:blue", lw=2.0, label="penetration (nose depth below the impact face)")
+    x_right = float(t[-1]) * 1e3
+    ax.axhline(0.0, color="black", lw=1.0)
+    ax.text(x_right, 0.0, " impact face", va="bottom", ha="right", fontsize=8)
+    if thickness is not None:
+        ax.axhline(thickness * 1e3, color="black", lw=1.6, label=f"rear face (slab thickness {thickness * 1e3:.4g} mm)")
+        ax.text(x_right, thickness * 1e3, f" rear face, {thickness * 1e3:.4g} mm", va="top", ha="right", fontsize=8)
+    for i, depth in enumerate(depths):
+        ax.axhline(depth * 1e3, color="tab:brown", ls=":", lw=1.2,
+                   label="rebar layers (bar axes)" if i == 0 else None)
+        ax.text(x_right, depth * 1e3, f"rebar layer {i + 1}: {depth * 1e3:.3g} mm ", va="bottom", ha="right",
+                fontsize=7.5, color="tab:brown")
+    li_chen = nested_number(summary, "formulae", "li_chen_x_m")
+    if li_chen is not None:
+        ax.axhline(li_chen * 1e3, color="tab:red", ls="--", lw=1.4, label=f"Li & Chen depth {li_chen * 1e3:.3g} mm")
     pmax = number(summary, "max_penetration_m")
-    jobs.append(("penetration.png", lambda p: plot_time_curve(
-        series, "penetration_m", f"{name}: missile penetration{tag}", "penetration (mm)", 1e3, p,
-        [(f"max {pmax * 1e3:.3g} mm", pmax, "--")] if pmax is not None else [])))
+    if pmax is None:
+        pmax = float(np.max(pen))
+    i_max = int(np.argmax(pen))
+    ax.plot([t[i_max] * 1e3], [pmax * 1e3], "v", color="tab:blue", ms=7, label=f"max {pmax * 1e3:.3g} mm")
+    ax.set_xlabel("time (ms)")
+    ax.set_ylabel("penetration (mm, down into the slab)")
+    values = [float(np.min(pen)), float(np.max(pen)), 0.0] + ([thickness] if thickness is not None else []) \
+        + ([li_chen] if li_chen is not None else [])
+    low, high = min(values) * 1e3, max(values) * 1e3
+    pad = 0.06 * (high - low if high > low else 1.0)
+    ax.set_ylim(high + pad, low - pad)  # inverted: depth grows downwards
+    ax.set_xlim(float(t[0]) * 1e3, x_right)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, frameon=False)
+    save(fig, path)
+
+
+def zoom_span(t_end):
+    """How much of the run's start the zoom of link_fractions.png shows (s): the first
+    millisecond of a long run, the first quarter of a short one."""
+    return 1e-3 if t_end > 2e-3 else 0.25 * t_end
+
+
+def plot_link_fractions(series, summary, name, path):
+    """Fractions (%) of the initial concrete cohesive links in hardening, in tension and ever
+    hardened versus time, the whole run and a zoom on its start (the paper's Fig. 10)."""
+    (t,) = need(series, "t_s")
+    curves = [(c, label, colour, style) for c, label, colour, style in [
+        ("hardening_fraction", "in hardening (hardening1 + hardening2)", "tab:red", "-"),
+        ("tension_fraction", "in tension", "tab:blue", "-"),
+        ("hardening_ever_fraction", "ever hardened", "tab:red", "--"),
+    ] if c in series]
+    if not curves:
+        raise Skip("series.csv lacks hardening_fraction, tension_fraction and hardening_ever_fraction")
+    span = zoom_span(float(t[-1]))
+    fig, (ax, zoom) = plt.subplots(1, 2, figsize=(12.0, 4.8), dpi=120, gridspec_kw={"width_ratios": [3, 2]})
+    fig.suptitle(f"{name}: state of the concrete cohesive links")
+    inside = t <= span * 1.0000001
+    for axis, keep in ((ax, slice(None)), (zoom, inside)):
+        for column, label, colour, style in curves:
+            axis.plot(t[keep] * 1e3, series[column][keep] * 100, color=colour, ls=style, lw=1.6, label=label)
+        axis.grid(True, alpha=0.3)
+        axis.set_xlabel("time (ms)")
+        axis.set_ylabel("fraction of initial concrete links (%)")
+        axis.set_ylim(bottom=0)
+    hmax, at = number(summary, "hardening_fraction_max"), number(summary, "time_of_hardening_fraction_max_s")
+    if hmax is not None and at is not None:
+        for axis in (ax, zoom):
+            axis.plot([at * 1e3], [hmax * 100], "o", color="tab:red", ms=5,
+                      label=f"max hardening {hmax * 100:.3g} % at {at * 1e3:.3g} ms" if axis is ax else None)
+    ax.axvspan(0.0, span * 1e3, color="0.9", zorder=0, label=f"zoomed (first {span * 1e3:.3g} ms)")
+    ax.set_xlim(float(t[0]) * 1e3, float(t[-1]) * 1e3)
+    zoom.set_xlim(float(t[0]) * 1e3, span * 1e3)
+    ax.set_title("whole run", fontsize=10)
+    zoom.set_title(f"first {span * 1e3:.3g} ms", fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    save(fig, path)
+
+
+def read_table(path, comment=True):
+    """A CSV file with a header as ({comment key: value}, {column: array}); numeric columns as
+    floats, the others as arrays of strings. A first line "# k=v k2=v2 ..." gives the dict."""
+    meta = {}
+    with open(path, newline="") as f:
+        lines = f.read().splitlines()
+    first = 0
+    if comment and lines and lines[0].startswith("#"):
+        for word in lines[0][1:].split():
+            if "=" in word:
+                key, value = word.split("=", 1)
+                try:
+                    meta[key] = float(value)
+                except ValueError:
+                    meta[key] = value
+        first = 1
+    rows = [r for r in csv.reader(lines[first:]) if r]
+    if not rows:
+        raise Skip(f"{path}: empty file")
+    header = [h.strip() for h in rows[0]]
+    body = [r for r in rows[1:] if len(r) == len(header)]
+    columns = {}
+    for i, column in enumerate(header):
+        values = [r[i].strip() for r in body]
+        try:
+            columns[column] = np.array([float(v) for v in values], dtype=float)
+        except ValueError:
+            columns[column] = np.array(values, dtype=object)
+    return meta, columns
+
+
+def need_columns(table, path, *names):
+    missing = [n for n in names if n not in table]
+    if missing:
+        raise Skip(f"{path} lacks " + ", ".join(missing))
+    return [table[n] for n in names]
+
+
+# Categories of the links in a section: (key, legend label, colour, dot size factor).
+LINK_CATEGORIES = [
+    ("compression", "compression, elastic or unloading", "#9ecae1", 1.0),
+    ("tension", "tension (normal force > 0), not broken", "tab:green", 1.0),
+    ("rebar", "rebar links (steel)", "0.55", 1.0),
+    ("broken", "broken", "black", 1.0),
+    ("softening", "softening", "tab:orange", 1.6),
+    ("hardening", "hardening (hardening1, hardening2)", "tab:red", 1.6),
+]
+
+
+def link_categories(state, force, steel):
+    """The LINK_CATEGORIES key of each link: rebar first, then broken, hardening, softening,
+    tension (normal force > 0), and the rest in compression."""
+    state = np.array([str(s) for s in state], dtype=object)
+    out = np.where(force > 0, "tension", "compression").astype(object)
+    out[state == "softening"] = "softening"
+    out[(state == "hardening1") | (state == "hardening2")] = "hardening"
+    out[state == "broken"] = "broken"
+    out[steel > 0.5] = "rebar"
+    return out
+
+
+def missile_box(series, summary, t_section, x_centre, thickness):
+    """The missile's outline in the section at time t_section: (x0, z0, width, height) or None."""
+    diameter = nested_number(summary, "missile", "diameter_m")
+    if diameter is None or thickness is None or "penetration_m" not in series or "t_s" not in series:
+        return None
+    length = nested_number(summary, "missile", "length_m") or 0.5 * diameter
+    pen = float(np.interp(t_section, series["t_s"], series["penetration_m"]))
+    return x_centre - 0.5 * diameter, thickness - pen, diameter, length
+
+
+def draw_link_section(ax, x, z, category, dot, box, thickness, legend):
+    """Link midpoints as dots by category, the slab's outline and the missile on one axes."""
+    from matplotlib.patches import Rectangle
+    for key, label, colour, factor in LINK_CATEGORIES:
+        chosen = category == key
+        count = int(np.count_nonzero(chosen))
+        ax.scatter(x[chosen], z[chosen], s=dot * factor, color=colour, marker="o", linewidths=0,
+                   label=f"{label}: {count}" if legend else None, rasterized=True)
+    if thickness is not None:
+        ax.axhline(thickness, color="0.3", lw=0.6)
+        ax.axhline(0.0, color="0.3", lw=0.6)
+    if box is not None:
+        x0, z0, width, height = box
+        ax.add_patch(Rectangle((x0, z0), width, height, facecolor=(0.5, 0.5, 0.5, 0.25), edgecolor="black",
+                               hatch="//", lw=1.0, zorder=5, label="missile" if legend else None))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("z (m)")
+
+
+def plot_link_section(series, summary, name, csv_path, path):
+    """The links whose midpoints lie near the slab's mid-plane, coloured by state, with the
+    missile at that time; a zoom on the central 0.6 m of a wide slab (the paper's Figs. 12, 13)."""
+    meta, table = read_table(csv_path)
+    x, z, state, force, steel = need_columns(table, csv_path, "x_m", "z_m", "state", "normal_force_n", "steel")
+    if len(x) == 0:
+        raise Skip(f"{csv_path}: no links")
+    thickness, size, _ = slab_geometry(summary)
+    category = link_categories(state, force, steel)
+    x_lo, x_hi = (0.0, size[0]) if size is not None else (float(np.min(x)), float(np.max(x)))
+    x_centre = 0.5 * (x_lo + x_hi)
+    t_section = meta.get("t_s")
+    box = missile_box(series, summary, t_section, x_centre, thickness) if isinstance(t_section, float) else None
+    z_lo = min(float(np.min(z)), 0.0)
+    z_hi = max(float(np.max(z)), thickness or 0.0)
+    if box is not None:
+        z_hi = max(z_hi, min(box[1] + box[3], z_hi + 0.3 * (z_hi - z_lo)))
+    width = x_hi - x_lo
+    zoomed = width > 0.9
+    fig_w = 14.0
+    full_h = max(fig_w * (z_hi - z_lo) / width, 1.2)
+    heights = [full_h] + ([fig_w * (z_hi - z_lo) / 0.6] if zoomed else [])
+    fig, axes = plt.subplots(len(heights), 1, figsize=(fig_w, sum(heights) + 0.8 * len(heights)), dpi=120,
+                             gridspec_kw={"height_ratios": heights}, squeeze=False)
+    axes = axes[:, 0]
+    n = len(x)
+    dot_full = float(np.clip(4.0e4 / max(n, 1) * (width / 1.46), 0.6, 8.0))
+    draw_link_section(axes[0], x, z, category, dot_full, box, thickness, legend=True)
+    axes[0].set_xlim(x_lo - 0.01 * width, x_hi + 0.01 * width)
+    axes[0].set_ylim(z_lo - 0.01, z_hi + 0.01)
+    when = f"t = {t_section * 1e3:.3g} ms" if isinstance(t_section, float) else "end of the run"
+    where = meta.get("y_m")
+    band = meta.get("band_m")
+    plane = f"y = {where:.4g} m" if isinstance(where, float) else "mid-plane"
+    if isinstance(band, float):
+        plane += f" ± {band * 1e3:.3g} mm"
+    axes[0].set_title(f"{name}: cohesive links in the section {plane}, {when}\n"
+                      f"{n} link midpoints" + (", whole slab" if zoomed else ""), fontsize=10)
+    if zoomed:
+        half = 0.3
+        keep = np.abs(x - x_centre) <= half + 0.01
+        draw_link_section(axes[1], x[keep], z[keep], category[keep], dot_full * 4.0, box, thickness,
+                          legend=False)
+        axes[1].set_xlim(x_centre - half, x_centre + half)
+        axes[1].set_ylim(z_lo - 0.005, z_hi + 0.005)
+        axes[1].set_title("zoom on the central 0.6 m", fontsize=10)
+        axes[0].axvspan(x_centre - half, x_centre + half, color="0.92", zorder=0)
+    fig.tight_layout()
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=4, fontsize=8,
+               markerscale=3.0, frameon=False)
+    save(fig, path)
+
+
+def read_final_des(out):
+    """final.csv and damage.csv of a run: (xyz, radius, steel, damage) or None without final.csv."""
+    final_path = os.path.join(out, "final.csv")
+    damage_path = os.path.join(out, "damage.csv")
+    if not os.path.isfile(final_path):
+        return None
+    if not os.path.isfile(damage_path):
+        raise Skip(f"{damage_path} is missing")
+    _, final = read_table(final_path, comment=False)
+    x, y, z, radius, material = need_columns(final, final_path, "x", "y", "z", "radius", "material")
+    _, dmg = read_table(damage_path, comment=False)
+    (damage,) = need_columns(dmg, damage_path, "damage")
+    if len(damage) != len(x):
+        raise Skip(f"{damage_path} has {len(damage)} rows, {final_path} {len(x)} DEs")
+    if material.dtype == object:
+        steel = np.array([str(m).lower() in ("steel", "1") for m in material])
+    else:
+        steel = material > 0.5
+    return np.column_stack([x, y, z]), radius, steel, damage
+
+
+STEEL_COLOUR = "tab:blue"
+
+
+def draw_des(ax, a, b, radius, damage, steel, norm, cmap, depth=None):
+    """DEs as circles of their true size in the (a, b) plane: concrete coloured by damage,
+    steel in STEEL_COLOUR. With depth (distance from the viewer), the nearest are drawn on top."""
+    from matplotlib.collections import EllipseCollection
+    from matplotlib.colors import to_rgba
+    order = np.argsort(-depth, kind="stable") if depth is not None else np.arange(len(radius))
+    colours = cmap(norm(np.clip(damage[order], 0.0, 1.0)))
+    colours[steel[order]] = to_rgba(STEEL_COLOUR)
+    d = 2.0 * radius[order]
+    circles = EllipseCollection(d, d, np.zeros(len(d)), units="xy", offsets=np.column_stack([a[order], b[order]]),
+                                offset_transform=ax.transData, facecolors=colours, edgecolors="0.45",
+                                linewidths=0.15)
+    ax.add_collection(circles)
+    pad = float(np.max(radius)) if len(radius) else 0.0
+    ax.set_xlim(float(np.min(a)) - pad, float(np.max(a)) + pad)
+    ax.set_ylim(float(np.min(b)) - pad, float(np.max(b)) + pad)
+    ax.set_aspect("equal")
+
+
+def plot_slab_final(out, summary, name, path):
+    """The slab at the end of the run: the mid-plane section, the impact face seen from above
+    and the rear face seen from below, DEs coloured by damage (the paper's Fig. 8)."""
+    found = read_final_des(out)
+    if found is None:
+        return False
+    xyz, radius, steel, damage = found
+    if len(radius) == 0:
+        raise Skip("final.csv has no DEs")
+    from matplotlib.colors import Normalize
+    from matplotlib.patches import Patch
+    thickness, size, _ = slab_geometry(summary)
+    if thickness is None:
+        thickness = float(np.percentile(xyz[:, 2], 99.5))
+    concrete = ~steel
+    r_max = nested_number(summary, "packing", "r_max_m") or float(np.max(radius[concrete] if np.any(concrete)
+                                                                          else radius))
+    y_mid = 0.5 * size[1] if size is not None else 0.5 * (float(np.min(xyz[:, 1])) + float(np.max(xyz[:, 1])))
+    norm, cmap = Normalize(0.0, 1.0), plt.get_cmap("magma_r")
+    cut = np.abs(xyz[:, 1] - y_mid) <= radius
+    top = xyz[:, 2] >= thickness - 2.0 * r_max
+    rear = xyz[:, 2] <= 2.0 * r_max
+    width = float(np.ptp(xyz[:, 0])) + 2 * r_max
+    section_h = max(11.0 * (float(np.ptp(xyz[cut, 2])) + 2 * r_max) / width, 1.0) if np.any(cut) else 1.0
+    fig = plt.figure(figsize=(14.0, section_h + 8.2), dpi=120)
+    grid = fig.add_gridspec(2, 2, height_ratios=[section_h, 6.6])
+    ax_cut = fig.add_subplot(grid[0, :])
+    ax_top, ax_rear = fig.add_subplot(grid[1, 0]), fig.add_subplot(grid[1, 1])
+    for ax, chosen, a_axis, depth, title in (
+            (ax_cut, cut, 2, None, f"section y = {y_mid:.4g} m (DEs cut by the mid-plane)"),
+            (ax_top, top, 1, -xyz[:, 2],
+             f"impact face seen from above (DEs with z > H - 2 r_max = {thickness - 2 * r_max:.3g} m)"),
+            (ax_rear, rear, 1, xyz[:, 2], f"rear face seen from below (DEs with z < 2 r_max = {2 * r_max:.3g} m)")):
+        if not np.any(chosen):
+            ax.text(0.5, 0.5, "no DEs", transform=ax.transAxes, ha="center")
+            ax.set_title(title, fontsize=9)
+            continue
+        draw_des(ax, xyz[chosen, 0], xyz[chosen, a_axis], radius[chosen], damage[chosen], steel[chosen],
+                 norm, cmap, None if depth is None else depth[chosen])
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("z (m)" if a_axis == 2 else "y (m)")
+        mean = float(np.mean(damage[chosen & concrete])) if np.any(chosen & concrete) else 0.0
+        ax.set_title(f"{title}\n{int(np.count_nonzero(chosen))} DEs, mean concrete damage {mean:.3f}", fontsize=9)
+    ax_rear.invert_xaxis()  # seen from below, x runs the other way
+    ax_cut.axhline(thickness, color="0.3", lw=0.5)
+    ax_cut.axhline(0.0, color="0.3", lw=0.5)
+    fig.suptitle(f"{name}: the slab at the end of the run{impact_tag(summary)}")
+    from matplotlib.cm import ScalarMappable
+    bar = fig.colorbar(ScalarMappable(norm=norm, cmap=cmap), ax=[ax_top, ax_rear], shrink=0.8, pad=0.02)
+    bar.set_label("damage of concrete DEs (broken / initial cohesive links)")
+    if np.any(steel):
+        ax_cut.legend(handles=[Patch(facecolor=STEEL_COLOUR, edgecolor="0.45", label="rebar (steel DEs)")],
+                      loc="upper right", fontsize=8)
+    save(fig, path)
+    return True
+
+
+def section_files(out):
+    """(tag, path) of the link sections in OUT/sections/, in time order with 'final' last."""
+    folder = os.path.join(out, "sections")
+    if not os.path.isdir(folder):
+        return []
+    found = []
+    for entry in os.listdir(folder):
+        if entry.startswith("links_") and entry.endswith(".csv"):
+            tag = entry[len("links_"):-len(".csv")]
+            try:
+                key = float(tag[1:-2]) if tag.startswith("t") and tag.endswith("ms") else math.inf
+            except ValueError:
+                key = math.inf
+            found.append((key, tag, os.path.join(folder, entry)))
+    return [(tag, p) for _, tag, p in sorted(found)]
+
+
+def plot_impact(out, series, summary, name, plots_dir, made):
+    """The plots of an impact run; each one that fails leaves a warning and the others are made."""
+    tag = impact_tag(summary)
+    attempt(lambda p: plot_penetration(series, summary, name, p), plots_dir, "penetration.png", made)
     vres = number(summary, "residual_velocity_m_s")
-    jobs.append(("missile_velocity.png", lambda p: plot_time_curve(
+    attempt(lambda p: plot_time_curve(
         series, "missile_velocity_m_s", f"{name}: missile velocity{tag}", "missile velocity (m/s)", 1.0, p,
-        [(f"residual {vres:.3g} m/s", vres, "--")] if vres is not None else [])))
+        [(f"residual {vres:.3g} m/s", vres, "--")] if vres is not None else []),
+        plots_dir, "missile_velocity.png", made)
 
     def force(p):
         (f,) = need(series, "missile_force_n")
         scale, unit = si_scale(f, "N")
         plot_time_curve(series, "missile_force_n", f"{name}: force on the missile", f"missile force ({unit})",
                         scale, p)
-    jobs.append(("missile_force.png", force))
-    for filename, job in jobs:
-        attempt(job, plots_dir, filename, made)
+    attempt(force, plots_dir, "missile_force.png", made)
+    if any(c in series for c in ("hardening_fraction", "tension_fraction", "hardening_ever_fraction")):
+        attempt(lambda p: plot_link_fractions(series, summary, name, p), plots_dir, "link_fractions.png", made)
+    for section_tag, csv_path in section_files(out):
+        attempt(lambda p, c=csv_path: plot_link_section(series, summary, name, c, p), plots_dir,
+                f"section_links_{section_tag}.png", made)
+    attempt(lambda p: plot_slab_final(out, summary, name, p), plots_dir, "slab_final.png", made)
 
 
 # --- damage section ---------------------------------------------------------
@@ -466,7 +860,7 @@ def make_plots(out):
         attempt(lambda p: plot_hydrostatic(series, summary, name, p), plots_dir,
                 "mean_stress_volumetric_strain.png", made)
     elif kind == "impact":
-        plot_impact(series, summary, name, plots_dir, made)
+        plot_impact(out, series, summary, name, plots_dir, made)
     attempt(lambda p: plot_damage_section(out, name, p), plots_dir, "damage_section.png", made)
     return made
 

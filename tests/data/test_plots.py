@@ -1,11 +1,12 @@
 #!/usr/bin/python3
-"""Self-test of tools/plot_results.py and tools/compare_curves.py.
+"""Self-test of tools/plot_results.py, tools/compare_curves.py and tools/compare_impacts.py.
 
 usage: test_plots.py [--keep]
 
 Fabricates small run folders (series.csv, summary.json and, for some, a tiny
-particles .vtu written by VTK's own writer with its .pvd) for each run type in
-a temporary folder, runs both tools as subprocesses and checks their PNGs and
+particles .vtu written by VTK's own writer with its .pvd; for impacts also the
+mid-plane sections/, final.csv and damage.csv) for each run type in a
+temporary folder, runs the tools as subprocesses and checks their PNGs and
 messages. Prints "N passed, M failed"; exit 1 on any failure. With --keep the
 folder is kept and its path printed, to look at the plots."""
 import json
@@ -22,6 +23,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 TOOLS = os.path.join(os.path.dirname(os.path.dirname(HERE)), "tools")
 PLOT = os.path.join(TOOLS, "plot_results.py")
 COMPARE = os.path.join(TOOLS, "compare_curves.py")
+COMPARE_IMPACTS = os.path.join(TOOLS, "compare_impacts.py")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 MIN_PNG_BYTES = 8000
 
@@ -220,20 +222,124 @@ def make_hydrostatic(folder):
     write_snapshots(folder)
 
 
-def make_impact(folder):
-    os.makedirs(folder)
-    t = np.linspace(0.0, 0.003, 300)
-    v0, v_res = 120.0, 35.0
+def impact_columns(t, v0, v_res, mass=40.0):
+    """Series of an impact: penetration, missile velocity and force, energies and link fractions."""
     s = t / t[-1]
     velocity = v_res + (v0 - v_res) * np.exp(-((s / 0.35) ** 2))
     penetration = np.concatenate([[0.0], np.cumsum(0.5 * (velocity[1:] + velocity[:-1]) * np.diff(t))])
-    force = 2.0 * 40.0 * (v0 - v_res) / 0.35 ** 2 * s * np.exp(-((s / 0.35) ** 2)) / t[-1]
-    cols = base_columns(t, 0.5 * 40.0 * v0 ** 2)
+    force = 2.0 * mass * (v0 - v_res) / 0.35 ** 2 * s * np.exp(-((s / 0.35) ** 2)) / t[-1]
+    cols = base_columns(t, 0.5 * mass * v0 ** 2)
     cols.update({"penetration_m": penetration, "missile_velocity_m_s": velocity, "missile_force_n": force})
+    return cols
+
+
+SLAB = [0.6, 0.6, 0.2]
+
+
+def impact_summary(name, cols, v0, v_res, law=None, mass=40.0):
+    """A summary.json of an impact run on the SLAB, with its formulae and missile."""
+    perforated = v_res > 0
+    summary = {"scenario": name, "type": "impact", "max_penetration_m": float(np.max(cols["penetration_m"])),
+               "residual_velocity_m_s": v_res, "perforated": perforated,
+               "hardening_fraction_max": float(np.max(cols["hardening_fraction"])),
+               "time_of_hardening_fraction_max_s": float(cols["t_s"][int(np.argmax(cols["hardening_fraction"]))]),
+               "slab": {"size_m": SLAB, "thickness_m": SLAB[2], "rebar_layer_depths_m": [0.02, 0.03, 0.17, 0.18]},
+               "packing": {"r_max_m": 0.01},
+               "formulae": {"li_chen_x_m": 0.07, "fullard_ballistic_limit_m_s": 110.0},
+               "missile": {"diameter_m": 0.1, "length_m": 0.3, "velocity_m_s": v0, "mass_kg": mass, "nose": "flat"}}
+    if law:
+        summary["concrete_law"] = law
+    return summary
+
+
+def write_sections(folder, times):
+    """sections/links_<tag>.csv and des_<tag>.csv of a mid-plane y = Ly/2: links crushed
+    under the missile, in tension around, broken at the rear face, rebar near both faces."""
+    sections = os.path.join(folder, "sections")
+    os.makedirs(sections)
+    rng = np.random.default_rng(5)
+    lx, ly, h = SLAB
+    for t in times:
+        tag = "final" if t is None else f"t{t * 1e3:.3f}ms"
+        t_s = 0.003 if t is None else t
+        n = 3000
+        x, z = rng.uniform(0, lx, n), rng.uniform(0, h, n)
+        near = np.hypot(x - lx / 2, (z - h) * 2) < 0.12
+        rear = (np.abs(x - lx / 2) < 0.15) & (z < 0.05)
+        state = np.where(near, np.where(rng.random(n) < 0.6, "hardening1", "hardening2"), "elastic").astype(object)
+        state[rear] = "broken"
+        state[(~near) & (~rear) & (rng.random(n) < 0.05)] = "softening"
+        state[(~near) & (~rear) & (rng.random(n) < 0.05)] = "unloading"
+        force = rng.normal(0.0, 1000.0, n)
+        steel = ((np.abs(z - 0.025) < 0.005) | (np.abs(z - 0.175) < 0.005)).astype(int)
+        with open(os.path.join(sections, f"links_{tag}.csv"), "w") as f:
+            f.write(f"# t_s={t_s:.9g} section y_m={ly / 2} band_m=0.01\n")
+            f.write("x_m,z_m,state,ever_hardened,normal_force_n,steel\n")
+            for i in range(n):
+                f.write(f"{x[i]:.6g},{z[i]:.6g},{state[i]},{int(near[i])},{force[i]:.6g},{steel[i]}\n")
+        with open(os.path.join(sections, f"des_{tag}.csv"), "w") as f:
+            f.write(f"# t_s={t_s:.9g} section y_m={ly / 2}\n")
+            f.write("x_m,y_m,z_m,radius_m,material,damage,speed_m_s\n")
+            for i in range(200):
+                f.write(f"{x[i]:.6g},{ly / 2:.6g},{z[i]:.6g},0.008,concrete,{float(near[i]):.3g},1.5\n")
+
+
+def write_final(folder, numeric_material=False):
+    """final.csv (a lattice of DEs with two rebar grids) and damage.csv, damage high around
+    the crater under the missile and at the rear face."""
+    lx, ly, h = SLAB
+    r = 0.01
+    g = np.arange(r, lx, 2 * r)
+    x, y, z = np.meshgrid(g, np.arange(r, ly, 2 * r), np.arange(r, h, 2 * r), indexing="ij")
+    x, y, z = x.ravel(), y.ravel(), z.ravel()
+    radius = np.full(len(x), r * 0.95)
+    steel = np.zeros(len(x), dtype=bool)
+    bars = np.arange(0.05, lx, 0.1)
+    bx, by = np.meshgrid(bars, np.arange(0.0025, ly, 0.005), indexing="ij")
+    rebar = [(bx.ravel(), by.ravel()), (by.ravel(), bx.ravel())]
+    for depth in (0.025, 0.175):
+        for a, b in rebar:
+            x, y, z = np.concatenate([x, a]), np.concatenate([y, b]), np.concatenate([z, np.full(len(a), depth)])
+            radius = np.concatenate([radius, np.full(len(a), 0.0025)])
+            steel = np.concatenate([steel, np.ones(len(a), dtype=bool)])
+    distance = np.sqrt((x - lx / 2) ** 2 + (y - ly / 2) ** 2)
+    damage = np.where(steel, 0.0, np.clip(1.0 - distance / 0.2, 0.0, 1.0) * np.where(z > 0.1, 1.0, 0.7))
+    if numeric_material:
+        material = np.where(steel, "1", "0")
+    else:
+        material = np.where(steel, "steel", "concrete")
+    with open(os.path.join(folder, "final.csv"), "w") as f:
+        f.write("x,y,z,radius,vx,vy,vz,material,fixed\n")
+        for i in range(len(x)):
+            fixed = int(min(x[i], y[i], lx - x[i], ly - y[i]) < 0.05)
+            f.write(f"{x[i]:.6g},{y[i]:.6g},{z[i]:.6g},{radius[i]:.6g},0,0,0,{material[i]},{fixed}\n")
+    with open(os.path.join(folder, "damage.csv"), "w") as f:
+        f.write("damage\n")
+        for d in damage:
+            f.write(f"{d:.6g}\n")
+
+
+def make_impact(folder, name="impact-test", v0=120.0, v_res=35.0, law=None, full=True, numeric_material=False):
+    """An impact run; with full, also its sections/, final.csv, damage.csv and snapshots."""
+    os.makedirs(folder)
+    t = np.linspace(0.0, 0.003, 300)
+    cols = impact_columns(t, v0, v_res)
     write_series(folder, cols)
-    write_summary(folder, {"scenario": "impact-test", "type": "impact", "max_penetration_m": float(penetration[-1]),
-                           "residual_velocity_m_s": v_res, "perforated": True})
-    write_snapshots(folder)
+    write_summary(folder, impact_summary(name, cols, v0, v_res, law))
+    if full:
+        write_sections(folder, [0.35e-3, 0.5e-3, None])
+        write_final(folder, numeric_material)
+        write_snapshots(folder)
+
+
+def make_impact_minimal(folder):
+    """An impact run of an older code: series and a summary without slab or formulae."""
+    os.makedirs(folder)
+    t = np.linspace(0.0, 0.003, 300)
+    cols = impact_columns(t, 120.0, 0.0)
+    write_series(folder, cols)
+    write_summary(folder, {"scenario": "impact-old", "type": "impact", "perforated": False,
+                           "max_penetration_m": float(np.max(cols["penetration_m"]))})
 
 
 def make_free_plain(folder):
@@ -280,6 +386,55 @@ def check_plot_results(folder, expected, what):
     check(made == sorted(expected), f"{what}: plots/ holds {made}")
 
 
+def check_compare_impacts(root, impact):
+    """compare_impacts.py on a velocity sweep of the hardening law plus one brittle run."""
+    runs = []
+    for v0, v_res in ((80.0, 0.0), (100.0, 0.0), (140.0, 60.0), (200.0, 150.0)):
+        folder = os.path.join(root, f"sweep_{v0:.0f}")
+        make_impact(folder, name="impact-sweep", v0=v0, v_res=v_res, law="hardening", full=False)
+        runs.append(folder)
+    brittle = os.path.join(root, "sweep_brittle")
+    make_impact(brittle, name="impact-sweep", v0=100.0, v_res=20.0, law="brittle", full=False)
+    out_dir = os.path.join(root, "compare_impacts")
+    rc, out, err = run([COMPARE_IMPACTS] + runs + [brittle, "--out", out_dir])
+    check(rc == 0, f"compare_impacts: exit status {rc} (stderr: {err.strip()})")
+    check(err.strip() == "", f"compare_impacts: no warnings, got {err.strip()!r}")
+    lines = out.splitlines()
+    check(len(lines) >= 7 and lines[0].split()[:2] == ["name", "velocity_m_s"],
+          f"compare_impacts: a table with a header, got {out!r}")
+    rows = [l for l in lines if l.startswith("impact-sweep")]
+    check(len(rows) == 5, f"compare_impacts: five table rows, got {rows}")
+    check(any("(hardening), 140 m/s" in l and " yes " in l and "60" in l for l in rows),
+          f"compare_impacts: the 140 m/s row perforated with 60 m/s, got {rows}")
+    check(any(l.startswith("impact-sweep (brittle)") for l in rows), f"compare_impacts: brittle row, got {rows}")
+    limit = [l for l in lines if l.startswith("ballistic limit")]
+    check(len(limit) == 1 and "between 100 and 140 m/s" in limit[0] and "Fullard: 110" in limit[0],
+          f"compare_impacts: the hardening sweep's ballistic limit, got {limit}")
+    expected = ["compare_penetration.png", "compare_hardening.png", "residual_velocity.png"]
+    check(lines[-1] == "plots: " + " ".join(os.path.join(out_dir, n) for n in expected),
+          f"compare_impacts: plots line, got {lines[-1]!r}")
+    for name in expected:
+        check_png(os.path.join(out_dir, name), "compare_impacts")
+
+    # Two runs, no sweep (one velocity each of different laws), --quiet: no residual_velocity.png.
+    quiet_dir = os.path.join(root, "compare_impacts_quiet")
+    rc, out, err = run([COMPARE_IMPACTS, f"hardening={runs[1]}", impact, "--out", quiet_dir, "--quiet"])
+    check(rc == 0 and out == "" and err == "", f"compare_impacts --quiet: rc {rc}, {out!r}, {err!r}")
+    made = sorted(os.listdir(quiet_dir)) if os.path.isdir(quiet_dir) else []
+    check(made == ["compare_hardening.png", "compare_penetration.png"], f"compare_impacts --quiet: made {made}")
+
+    # A missing folder, and a folder without summary.json: one line "error: ..." and exit 2.
+    for bad, what in ((os.path.join(root, "no_such_run"), "no such folder"),
+                      (os.path.join(root, "free"), "no summary.json")):
+        if what == "no summary.json":
+            os.makedirs(bad + "_nosummary")
+            shutil.copy(os.path.join(runs[0], "series.csv"), bad + "_nosummary")
+            bad = bad + "_nosummary"
+        rc, out, err = run([COMPARE_IMPACTS, runs[0], bad, "--out", os.path.join(root, "compare_bad")])
+        check(rc == 2 and out == "" and len(err.splitlines()) == 1 and err.startswith(f"error: {bad}:0: ")
+              and what in err, f"compare_impacts with {what}: rc {rc}, stderr {err!r}")
+
+
 def main():
     keep = "--keep" in sys.argv[1:]
     root = tempfile.mkdtemp(prefix="demcrete_plots_")
@@ -297,8 +452,32 @@ def main():
 
         impact = os.path.join(root, "impact")
         make_impact(impact)
-        check_plot_results(impact, common + ["penetration.png", "missile_velocity.png", "missile_force.png"],
-                           "impact")
+        impact_plots = ["penetration.png", "missile_velocity.png", "missile_force.png", "link_fractions.png",
+                        "section_links_t0.350ms.png", "section_links_t0.500ms.png", "section_links_final.png",
+                        "slab_final.png"]
+        check_plot_results(impact, common + impact_plots, "impact")
+
+        numeric = os.path.join(root, "impact_numeric_material")
+        make_impact(numeric, numeric_material=True)
+        check_plot_results(numeric, common + impact_plots, "impact, material as 0/1")
+
+        minimal = os.path.join(root, "impact_minimal")
+        make_impact_minimal(minimal)
+        check_plot_results(minimal, ["energy.png", "link_states.png", "penetration.png", "missile_velocity.png",
+                                     "missile_force.png", "link_fractions.png"], "impact without sections")
+
+        # A damage.csv that does not match final.csv: one warning, the other plots made.
+        mismatch = os.path.join(root, "impact_mismatch")
+        make_impact(mismatch)
+        with open(os.path.join(mismatch, "damage.csv"), "a") as f:
+            f.write("0.5\n")
+        rc, out, err = run([PLOT, mismatch])
+        check(rc == 0, f"damage.csv mismatch: exit status {rc}")
+        check(err.count("warning:") == 1 and "slab_final.png" in err, f"damage.csv mismatch: one warning, {err!r}")
+        check("section_links_final.png" in out and "slab_final.png" not in out,
+              f"damage.csv mismatch: the other plots listed, got {out!r}")
+
+        check_compare_impacts(root, impact)
 
         plain = os.path.join(root, "free")
         make_free_plain(plain)
