@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <set>
+#include <string>
 
 #include "build/slab.hpp"
 
@@ -29,6 +30,95 @@ TEST(Slab, ReferenceRebarLayout) {
   const double ratio = 100.0 * bars_along_x.size() * kPi * 0.005 * 0.005 / (1.46 * 0.208);
   EXPECT_EQ(bars_along_x.size(), 32u);
   EXPECT_NEAR(ratio, 0.83, 0.01);
+}
+
+// The small slab of the impact test: 0.4 x 0.4 x 0.1 m, 6 bars of 36 DEs per layer.
+struct SmallSlab {
+  SlabParams slab;
+  RebarParams rebar;
+  PackingParams packing;
+  SmallSlab() {
+    slab.size_m = {0.4, 0.4, 0.1};
+    slab.fixed_border_m = 0.05;
+    rebar.bars_per_layer = 6;
+    rebar.des_per_bar = 36;
+    rebar.cover_m = 0.012;
+    packing.r_min_m = 0.008;
+    packing.r_max_m = 0.016;
+  }
+};
+
+const SlabModel& small_slab() {
+  static const SlabModel m = [] {
+    const SmallSlab s;
+    const std::string cache = ::testing::TempDir() + "demcrete-slab-cache";
+    return build_slab(s.slab, s.rebar, s.packing, 1, cache);
+  }();
+  return m;
+}
+
+TEST(Slab, ConcretePackedAroundTheBarsWithoutOverlap) {
+  const SlabModel& m = small_slab();
+  ASSERT_EQ(m.n_rebar, 4u * 6u * 36u);
+  ASSERT_EQ(m.centres.size(), m.n_concrete + m.n_rebar);
+  EXPECT_GT(m.n_concrete, 700u);
+  // Every concrete-steel pair: centre distance >= R_c + R_s - 1e-3 min(R) (brute force).
+  double worst = -1.0;
+  for (std::size_t c = 0; c < m.n_concrete; ++c)
+    for (std::size_t b = m.n_concrete; b < m.centres.size(); ++b) {
+      const double overlap = m.radii[c] + m.radii[b] - (m.centres[c] - m.centres[b]).norm();
+      worst = std::max(worst, overlap / std::min(m.radii[c], m.radii[b]));
+    }
+  EXPECT_LE(worst, kSlabOverlapTolerance);
+  EXPECT_NEAR(worst, m.max_overlap_ratio, 1e-12);
+  // Concrete inside the slab box (up to the packing tolerance), radii in range, materials.
+  for (std::size_t k = 0; k < m.n_concrete; ++k) {
+    EXPECT_EQ(m.material[k], Material::Concrete);
+    EXPECT_GE(m.radii[k], 0.008);
+    EXPECT_LE(m.radii[k], 0.016);
+    EXPECT_GE(m.centres[k].z() - m.radii[k], -1e-3 * m.radii[k]);
+    EXPECT_LE(m.centres[k].z() + m.radii[k], 0.1 + 1e-3 * m.radii[k]);
+  }
+  for (std::size_t k = m.n_concrete; k < m.centres.size(); ++k) EXPECT_EQ(m.material[k], Material::Steel);
+  // The packing fills the room the bars leave: solid fraction of that volume.
+  double volume = 0.0;
+  for (std::size_t k = 0; k < m.n_concrete; ++k) volume += 4.0 / 3.0 * kPi * std::pow(m.radii[k], 3);
+  const double room = 0.4 * 0.4 * 0.1 - m.n_rebar * 4.0 / 3.0 * kPi * std::pow(0.005, 3);
+  EXPECT_NEAR(m.concrete_solid_fraction, volume / room, 1e-12);
+  EXPECT_GT(m.concrete_solid_fraction, 0.45);
+}
+
+TEST(Slab, BarPairsAndFixedBorders) {
+  const SlabModel& m = small_slab();
+  EXPECT_EQ(m.rebar_pairs.size(), 4u * 6u * 35u);
+  for (const CandidatePair& c : m.rebar_pairs) {
+    ASSERT_GE(c.first, m.n_concrete);  // indices shifted past the concrete
+    EXPECT_EQ(c.second, c.first + 1);
+    EXPECT_NEAR((m.centres[c.second] - m.centres[c.first]).norm(), 0.01, 1e-12);
+  }
+  std::size_t fixed = 0;
+  for (std::size_t k = 0; k < m.centres.size(); ++k) {
+    const Vec3& x = m.centres[k];
+    const bool border = x.x() < 0.05 || x.x() > 0.35 || x.y() < 0.05 || x.y() > 0.35;
+    EXPECT_EQ(m.fixed[k] != 0, border) << k;
+    fixed += m.fixed[k];
+  }
+  EXPECT_GT(fixed, 0u);
+  // Bars end 2 cm inside the lateral faces (0.36 m bars in 0.4 m): both ends fixed.
+  EXPECT_TRUE(m.fixed[m.rebar_pairs.front().first]);
+}
+
+TEST(Slab, ReinforcementRatioAndLayerDepths) {
+  SlabParams slab;
+  const RebarParams rebar;
+  // 32 bars of 10 mm across 1.46 m x 0.208 m: 100 * 32 * pi * 0.005^2 / (1.46 * 0.208).
+  EXPECT_NEAR(reinforcement_pct_each_way_each_face(slab, rebar), 100.0 * 32 * kPi * 25e-6 / (1.46 * 0.208), 1e-12);
+  const std::vector<double> z = rebar_layer_heights(slab, rebar);
+  ASSERT_EQ(z.size(), 4u);
+  EXPECT_NEAR(z[0], 0.025, 1e-12);
+  EXPECT_NEAR(z[1], 0.035, 1e-12);
+  EXPECT_NEAR(z[2], 0.208 - 0.035, 1e-12);
+  EXPECT_NEAR(z[3], 0.208 - 0.025, 1e-12);
 }
 
 }  // namespace

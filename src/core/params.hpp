@@ -58,10 +58,11 @@ struct MissileParams {             // [missile]
 struct SlabParams {                // [slab]
   std::array<double, 3> size_m{1.46, 1.46, 0.208};
   double fixed_border_m = 0.10;
-  // Density of the slab's concrete as a whole (DEs and voids): the concrete DEs
-  // get bulk / solid fraction, so the slab weighs what the concrete does
-  // (docs/model.md). 0: the DEs keep concrete.density_kg_m3.
-  double bulk_density_kg_m3 = 2400.0;
+  // Density of the slab's concrete as a whole (DEs and voids). When > 0 the
+  // concrete DEs get bulk / solid fraction, so the slab weighs what the concrete
+  // does; 0 (default, SPEC 1): the DEs have concrete.density_kg_m3 and the slab's
+  // bulk density is the solid fraction times it (docs/model.md).
+  double bulk_density_kg_m3 = 0.0;
 };
 
 // The rebar grids of the slab (SPEC 4, 5): two orthogonal layers near each face.
