@@ -25,27 +25,22 @@ void InteractionStore::push(Index a, Index b, InteractionKind k, const LinkHisto
   normal_force.push_back(0.0);
 }
 
-void InteractionStore::resize_results() {
-  const std::size_t n = size();
-  force_on_second.assign(n, Vec3::Zero());
-  torque_on_first.assign(n, Vec3::Zero());
-  torque_on_second.assign(n, Vec3::Zero());
-}
-
 void InteractionStore::build_adjacency(std::size_t n_particles) {
-  adjacency_offset.assign(n_particles + 1, 0);
+  first_offset.assign(n_particles + 1, 0);
+  second_offset.assign(n_particles + 1, 0);
   for (std::size_t k = 0; k < size(); ++k) {
-    ++adjacency_offset[first[k] + 1];
-    ++adjacency_offset[second[k] + 1];
+    assert(k == 0 || first[k - 1] <= first[k]);  // sorted by first
+    ++first_offset[first[k] + 1];
+    ++second_offset[second[k] + 1];
   }
-  for (std::size_t p = 0; p < n_particles; ++p) adjacency_offset[p + 1] += adjacency_offset[p];
-  adjacency.resize(adjacency_offset[n_particles]);
-  std::vector<Index> fill(adjacency_offset.begin(), adjacency_offset.end() - 1);
+  for (std::size_t p = 0; p < n_particles; ++p) {
+    first_offset[p + 1] += first_offset[p];
+    second_offset[p + 1] += second_offset[p];
+  }
+  second_list.resize(second_offset[n_particles]);
+  std::vector<Index> fill(second_offset.begin(), second_offset.end() - 1);
   // Interactions visited in increasing index: each DE's entries come out sorted.
-  for (std::size_t k = 0; k < size(); ++k) {
-    adjacency[fill[first[k]]++] = static_cast<Index>(2 * k);
-    adjacency[fill[second[k]]++] = static_cast<Index>(2 * k + 1);
-  }
+  for (std::size_t k = 0; k < size(); ++k) second_list[fill[second[k]]++] = static_cast<Index>(k);
 }
 
 }  // namespace demcrete

@@ -19,22 +19,28 @@ struct InteractionStore {
   std::vector<Vec3> moment;               // N m, on `second` (links only)
   std::vector<double> normal_force;       // N, SPEC sign (> 0 tension), at the last step
 
-  // Results of the last force evaluation (recomputed every step).
-  std::vector<Vec3> force_on_second;      // N; `first` receives the opposite
-  std::vector<Vec3> torque_on_first;      // N m
-  std::vector<Vec3> torque_on_second;     // N m
+  // No per-step results are stored per interaction (docs/performance.md): the
+  // force loop adds each interaction's force and torques to its `first` DE
+  // directly, and the `second` DE takes them back from the persistent state
+  // (normal_force, shear_force, moment) and the positions in a second pass.
 
-  // Per-DE adjacency (CSR), rebuilt with the list: the interactions of DE p are
-  // adjacency[adjacency_offset[p] .. adjacency_offset[p+1]), in increasing order.
-  std::vector<Index> adjacency_offset;
-  std::vector<Index> adjacency;           // interaction index * 2 + (1 if p is `second`)
+  // Per-DE index (CSR), rebuilt with the list. The store is sorted by first, so
+  // the interactions with first == p are [first_offset[p], first_offset[p+1]);
+  // those with second == p are second_list[second_offset[p] .. second_offset[p+1]),
+  // in increasing order.
+  std::vector<Index> first_offset;
+  std::vector<Index> second_offset;
+  std::vector<Index> second_list;
 
   std::size_t size() const { return first.size(); }
   void clear();
   // Appends an interaction with zero history (keep the list sorted: see merge).
   void push(Index a, Index b, InteractionKind k, const LinkHistory& h = {});
-  void resize_results();
   void build_adjacency(std::size_t n_particles);
+  // Bytes held per interaction by the persistent arrays (for the benchmarks).
+  static constexpr std::size_t persistent_bytes_per_interaction() {
+    return 2 * sizeof(Index) + sizeof(InteractionKind) + sizeof(LinkHistory) + 2 * sizeof(Vec3) + sizeof(double);
+  }
 };
 
 }  // namespace demcrete

@@ -5,23 +5,30 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace demcrete {
 
 inline constexpr std::size_t kBlock = 2048;
 
-inline std::size_t block_count(std::size_t n) { return (n + kBlock - 1) / kBlock; }
+inline std::size_t block_count(std::size_t n, std::size_t block = kBlock) { return (n + block - 1) / block; }
 
-// Runs fn(begin, end, block_index) over fixed blocks of [0, n), in parallel.
+// Runs fn(begin, end, block_index) over fixed blocks of `block` items of [0, n),
+// in parallel; contiguous runs of blocks per thread (static schedule).
 template <class Fn>
-void for_blocks(std::size_t n, Fn&& fn) {
-  const long nb = static_cast<long>(block_count(n));
+void for_blocks(std::size_t n, std::size_t block, Fn&& fn) {
+  const long nb = static_cast<long>(block_count(n, block));
 #pragma omp parallel for schedule(static)
   for (long b = 0; b < nb; ++b) {
-    const std::size_t begin = static_cast<std::size_t>(b) * kBlock;
-    fn(begin, std::min(n, begin + kBlock), static_cast<std::size_t>(b));
+    const std::size_t begin = static_cast<std::size_t>(b) * block;
+    fn(begin, std::min(n, begin + block), static_cast<std::size_t>(b));
   }
+}
+
+template <class Fn>
+void for_blocks(std::size_t n, Fn&& fn) {
+  for_blocks(n, kBlock, std::forward<Fn>(fn));
 }
 
 // Sums K quantities over [0, n): term(i, acc) adds into acc[0..K).

@@ -21,14 +21,14 @@ double EnergySnapshot::balance_error() const {
 
 namespace {
 
-// Small rotation of a history vector with the interaction frame: the normal
-// turned from n_prev to n, and the pair spun about n by twist (rad).
-inline void rotate_with_frame(Vec3& v, const Vec3& n_prev, const Vec3& n, double twist) {
-  const double magnitude = v.norm();
-  if (magnitude == 0.0) return;
-  const Vec3 phi = n_prev.cross(n) + twist * n;
+// Small rotation of a history vector with the interaction frame, by the
+// rotation vector phi = n_prev x n + twist n (the normal turned from n_prev to n,
+// and the pair spun about n by twist, rad); the length is kept.
+inline void rotate_with_frame(Vec3& v, const Vec3& phi) {
+  const double magnitude2 = v.squaredNorm();
+  if (magnitude2 == 0.0) return;
   v += phi.cross(v);
-  v *= magnitude / v.norm();  // a rotation keeps the length (and the stored energy)
+  v *= std::sqrt(magnitude2 / v.squaredNorm());  // a rotation keeps the length (and the stored energy)
 }
 
 }  // namespace
@@ -137,46 +137,54 @@ void Simulation::rebuild_neighbours() {
   // Merge the sorted candidate pairs with the sorted store: links (intact or
   // broken) are kept for good; contacts are kept, with their shear history,
   // while their pair is still a candidate; new candidates start as contacts.
-  InteractionStore merged;
-  const std::size_t expected = pair_buffer_.size() + initial_links_;
-  merged.first.reserve(expected);
-  merged.second.reserve(expected);
-  merged.kind.reserve(expected);
-  merged.history.reserve(expected);
-  merged.shear_force.reserve(expected);
-  merged.moment.reserve(expected);
-  merged.normal_force.reserve(expected);
-  std::size_t a = 0, c = 0;
   const InteractionStore& old = interactions;
   auto key_old = [&](std::size_t k) { return (std::uint64_t(old.first[k]) << 32) | old.second[k]; };
   auto key_new = [&](std::size_t k) {
     return (std::uint64_t(pair_buffer_[k].first) << 32) | pair_buffer_[k].second;
   };
-  auto copy_old = [&](std::size_t k) {
-    merged.first.push_back(old.first[k]);
-    merged.second.push_back(old.second[k]);
-    merged.kind.push_back(old.kind[k]);
-    merged.history.push_back(old.history[k]);
-    merged.shear_force.push_back(old.shear_force[k]);
-    merged.moment.push_back(old.moment[k]);
-    merged.normal_force.push_back(old.normal_force[k]);
-  };
   auto persistent = [&](std::size_t k) {
     return old.kind[k] != InteractionKind::Contact || (old.history[k].flags & (kWasCohesive | kWasSteel));
   };
-  while (a < old.size() || c < pair_buffer_.size()) {
-    if (c == pair_buffer_.size() || (a < old.size() && key_old(a) < key_new(c))) {
-      if (persistent(a)) copy_old(a);
-      ++a;
-    } else if (a == old.size() || key_new(c) < key_old(a)) {
-      merged.push(pair_buffer_[c].first, pair_buffer_[c].second, InteractionKind::Contact);
-      ++c;
-    } else {
-      copy_old(a);
-      ++a;
-      ++c;
+  // One walk over both sorted lists; keep(k) for an interaction carried over,
+  // add(c) for a new candidate. Run twice: to count, then to fill storage of
+  // exactly that size (no growth slack in the store).
+  auto walk = [&](auto&& keep, auto&& add) {
+    std::size_t a = 0, c = 0;
+    while (a < old.size() || c < pair_buffer_.size()) {
+      if (c == pair_buffer_.size() || (a < old.size() && key_old(a) < key_new(c))) {
+        if (persistent(a)) keep(a);
+        ++a;
+      } else if (a == old.size() || key_new(c) < key_old(a)) {
+        add(c);
+        ++c;
+      } else {
+        keep(a);
+        ++a;
+        ++c;
+      }
     }
-  }
+  };
+  std::size_t merged_size = 0;
+  walk([&](std::size_t) { ++merged_size; }, [&](std::size_t) { ++merged_size; });
+  InteractionStore merged;
+  merged.first.reserve(merged_size);
+  merged.second.reserve(merged_size);
+  merged.kind.reserve(merged_size);
+  merged.history.reserve(merged_size);
+  merged.shear_force.reserve(merged_size);
+  merged.moment.reserve(merged_size);
+  merged.normal_force.reserve(merged_size);
+  walk(
+      [&](std::size_t k) {
+        merged.first.push_back(old.first[k]);
+        merged.second.push_back(old.second[k]);
+        merged.kind.push_back(old.kind[k]);
+        merged.history.push_back(old.history[k]);
+        merged.shear_force.push_back(old.shear_force[k]);
+        merged.moment.push_back(old.moment[k]);
+        merged.normal_force.push_back(old.normal_force[k]);
+      },
+      [&](std::size_t c) { merged.push(pair_buffer_[c].first, pair_buffer_[c].second, InteractionKind::Contact); });
   interactions.first = std::move(merged.first);
   interactions.second = std::move(merged.second);
   interactions.kind = std::move(merged.kind);
@@ -184,11 +192,12 @@ void Simulation::rebuild_neighbours() {
   interactions.shear_force = std::move(merged.shear_force);
   interactions.moment = std::move(merged.moment);
   interactions.normal_force = std::move(merged.normal_force);
-  interactions.resize_results();
   interactions.build_adjacency(particles.size());
 
   rebuild_body_contacts();
-  position_at_build_ = particles.position;
+  // The candidate buffer is not kept between builds (8 bytes per pair: it
+  // would add about 70 bytes per DE to the resident memory for nothing).
+  std::vector<CandidatePair>().swap(pair_buffer_);
   body_position_at_build_.resize(bodies.size());
   body_rotation_since_build_.assign(bodies.size(), 0.0);
   for (std::size_t b = 0; b < bodies.size(); ++b) body_position_at_build_[b] = bodies[b].position;
@@ -264,150 +273,249 @@ double Simulation::plastic_closure_of(std::size_t k) const {
   return plastic_closure(concrete_link_constants(ri, rj, h.d_init, params.concrete, tan_friction_), h);
 }
 
+namespace {
+
+// DEs per block of the force loop: small enough to balance the threads, large
+// enough to amortise the per-block energy partial sums. Fixed (not derived from
+// the thread count), so the energy sums are the same with any number of threads.
+constexpr std::size_t kForceBlock = 256;
+
+// Unit normal from DE i to DE j and their centre distance. The force loop and
+// the gather of the `second` DEs both call this on the same positions, so they
+// get the same bits and the pair's forces cancel exactly (momentum).
+struct PairFrame {
+  Vec3 branch;    // x_j - x_i
+  Vec3 normal;    // branch / distance
+  double distance;
+};
+
+inline PairFrame pair_frame(const Vec3& xi, const Vec3& xj) {
+  PairFrame f;
+  f.branch = xj - xi;
+  f.distance = f.branch.norm();
+  f.normal = f.branch * (1.0 / f.distance);
+  return f;
+}
+
+}  // namespace
+
+// SPEC 3.1-3.3 for a concrete link with no history that stays on AB/AE and
+// within its Mohr-Coulomb limit this step: by far the most common case. The
+// same arithmetic, in the same order, as concrete_link_constants,
+// concrete_normal_force and concrete_shear_moment on that branch (so the same
+// bits), without the constants of the branches it does not reach. Returns
+// false, with nothing changed, when the step leaves that branch (past delta1 or
+// w_t, or sliding): the general path then takes it.
+struct ElasticLinkStep {
+  double normal_force;      // N
+  double normal_stiffness;  // N/m, K_n
+  double inverse_normal_stiffness;
+  double moment_dissipated;  // J
+};
+
+inline bool virgin_elastic_link_step(const ConcreteMaterial& m, double ri, double rj, double opening, Vec3& shear,
+                                     Vec3& moment, const Vec3& tangential_increment, const Vec3& rotation_increment,
+                                     ElasticLinkStep& out) {
+  const double mean_radius = 0.5 * (ri + rj);
+  const double section = 0.5 * kPi * (ri * ri + rj * rj);
+  const double kn = m.young_pa * mean_radius;
+  const double inverse_kn = 1.0 / kn;
+  const double yield_force = m.sigma_c1_pa * section;
+  if (!m.brittle && -opening > yield_force * inverse_kn) return false;      // onto BC
+  if (opening > m.tension_ratio * yield_force * inverse_kn) return false;  // past w_t: softening or rupture
+  const double normal_force = kn * (opening + 0.0);                          // AB or AE (plastic closure 0)
+  const double ks = m.ks_over_kn * kn;
+  const double shear_limit = std::max(0.0, m.cohesion_pa * section - normal_force * m.tan_friction);
+  const Vec3 shear_increment = -ks * tangential_increment;
+  if ((shear + shear_increment).squaredNorm() > shear_limit * shear_limit) return false;  // slides
+  shear += shear_increment;
+  const double kr = m.rolling_stiffness * ks * mean_radius * mean_radius;
+  const double moment_limit = m.moment_limit * std::abs(normal_force) * mean_radius;
+  out.moment_dissipated = limited_spring_increment(moment, -kr * rotation_increment, moment_limit, kr);
+  out.normal_force = normal_force;
+  out.normal_stiffness = kn;
+  out.inverse_normal_stiffness = inverse_kn;
+  return true;
+}
+
 void Simulation::compute_interaction_forces() {
   InteractionStore& s = interactions;
-  const ParticleStore& P = particles;
+  ParticleStore& P = particles;
   // Increments since the last evaluation; none at the first one (t = 0 is the
   // reference state: links are at rest, contacts start without shear).
   const double step = first_evaluation_ ? 0.0 : dt;
   const double ks_over_kn = params.concrete.ks_over_kn;
   const double tan_phi = tan_friction_;
-  const ConcreteParams& concrete = params.concrete;
+  const ConcreteMaterial concrete = concrete_material(params.concrete, tan_phi);
+  // Reciprocals for the energy terms |F_s|^2/(2 K_s) and |M|^2/(2 k_r) of concrete
+  // links: 1/K_s = (1/K_n)/(ks/kn), 1/k_r = (1/K_s) (1/beta_r) (E/K_n)^2 (R_avg = K_n/E).
+  // A spring of zero stiffness never holds a force, so its reciprocal is set to 0.
+  const double inverse_ks_over_kn = ks_over_kn > 0.0 ? 1.0 / ks_over_kn : 0.0;
+  const double inverse_beta = params.concrete.rolling_stiffness > 0.0 ? 1.0 / params.concrete.rolling_stiffness : 0.0;
+  const double young = params.concrete.young_pa;
   const SteelParams& steel = params.steel;
-  // Per fixed block: friction, plastic and rupture dissipation, and the elastic
-  // energy stored at this step's positions (deterministic sums).
-  std::vector<std::array<double, 4>> partial(block_count(s.size()));
-  for_blocks(s.size(), [&](std::size_t begin, std::size_t end, std::size_t block) {
+  // The loop runs over fixed blocks of DEs and, for each DE, over the
+  // interactions of which it is `first` (contiguous in the sorted store): the DE's
+  // force and torque from those are summed in a register and written once. Per
+  // block: friction, plastic and rupture dissipation, and the elastic energy
+  // stored at this step's positions (deterministic sums).
+  const std::size_t n = P.size();
+  std::vector<std::array<double, 4>> partial(block_count(n, kForceBlock));
+  for_blocks(n, kForceBlock, [&](std::size_t begin, std::size_t end, std::size_t block) {
     std::array<double, 4> dissipated{};  // friction, plastic, rupture, stored
-    for (std::size_t k = begin; k < end; ++k) {
-      const Index i = s.first[k], j = s.second[k];
-      const Vec3 d = P.position[j] - P.position[i];
-      const double distance = d.norm();
-      const Vec3 normal = d / distance;
-      const double ri = P.radius[i], rj = P.radius[j];
-      LinkHistory& h = s.history[k];
-      InteractionKind kind = s.kind[k];
-      double touch = 0.0;
-      if (kind == InteractionKind::Contact) {
-        touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0);
-        if (distance >= touch) {
-          // Separated: the Coulomb limit has dropped to zero, so whatever the shear
-          // spring still held slips away (friction); the history starts afresh.
-          if (s.shear_force[k].squaredNorm() > 0.0 && ks_over_kn > 0.0)
-            dissipated[0] += 0.5 * s.shear_force[k].squaredNorm() / (ks_over_kn * contact_kn(i, j));
-          s.shear_force[k].setZero();
-          s.moment[k].setZero();
-          s.normal_force[k] = 0.0;
-          s.force_on_second[k].setZero();
-          s.torque_on_first[k].setZero();
-          s.torque_on_second[k].setZero();
-          continue;
+    for (std::size_t p = begin; p < end; ++p) {
+      const Index i = static_cast<Index>(p);
+      const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.angular_velocity[i];
+      const double ri = P.radius[i];
+      Vec3 force_on_first = Vec3::Zero(), torque_on_first = Vec3::Zero();
+      for (Index k = s.first_offset[p]; k < s.first_offset[p + 1]; ++k) {
+        const Index j = s.second[k];
+        const PairFrame frame = pair_frame(xi, P.position[j]);
+        const Vec3& normal = frame.normal;
+        const double distance = frame.distance;
+        const double rj = P.radius[j];
+        LinkHistory& h = s.history[k];
+        InteractionKind kind = s.kind[k];
+        double touch = 0.0;
+        if (kind == InteractionKind::Contact) {
+          touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0);
+          if (distance >= touch) {
+            // Separated: the Coulomb limit has dropped to zero, so whatever the shear
+            // spring still held slips away (friction); the history starts afresh.
+            // No force: the gather of `second` skips contacts with a zero normal force.
+            if (s.shear_force[k].squaredNorm() > 0.0 && ks_over_kn > 0.0)
+              dissipated[0] += 0.5 * s.shear_force[k].squaredNorm() / (ks_over_kn * contact_kn(i, j));
+            s.shear_force[k].setZero();
+            s.moment[k].setZero();
+            s.normal_force[k] = 0.0;
+            continue;
+          }
         }
-      }
-      // Positions one step back (leapfrog: x(t - dt) = x(t) - v(t - dt/2) dt) give the
-      // previous normal and distance: history vectors turn with the frame.
-      const Vec3 d_prev = d - (P.velocity[j] - P.velocity[i]) * step;
-      const double distance_prev = d_prev.norm();
-      const Vec3 normal_prev = d_prev / distance_prev;
-      const double twist = 0.5 * (P.angular_velocity[i] + P.angular_velocity[j]).dot(normal) * step;
-      Vec3& shear = s.shear_force[k];
-      Vec3& moment = s.moment[k];
-      rotate_with_frame(shear, normal_prev, normal, twist);
-      shear -= shear.dot(normal) * normal;
-      // Contact point: the middle of the overlap (or of the gap, for a link).
-      const Vec3 arm_i = normal * (0.5 * (distance + ri - rj));
-      const Vec3 arm_j = -normal * (0.5 * (distance - ri + rj));
-      const Vec3 v_rel = (P.velocity[j] + P.angular_velocity[j].cross(arm_j)) -
-                         (P.velocity[i] + P.angular_velocity[i].cross(arm_i));
-      const Vec3 tangential_increment = (v_rel - v_rel.dot(normal) * normal) * step;
-      double normal_force = 0.0;
+        const Vec3 vj = P.velocity[j], wj = P.angular_velocity[j];
+        // Positions one step back (leapfrog: x(t - dt) = x(t) - v(t - dt/2) dt) give the
+        // previous normal and distance: history vectors turn with the frame.
+        const Vec3 d_prev = frame.branch - (vj - vi) * step;
+        const double distance_prev = d_prev.norm();
+        const Vec3 normal_prev = d_prev * (1.0 / distance_prev);
+        const double twist = 0.5 * (wi + wj).dot(normal) * step;
+        const Vec3 frame_rotation = normal_prev.cross(normal) + twist * normal;
+        Vec3& shear = s.shear_force[k];
+        Vec3& moment = s.moment[k];
+        rotate_with_frame(shear, frame_rotation);
+        shear -= shear.dot(normal) * normal;
+        // Contact point: the middle of the overlap (or of the gap, for a link);
+        // lever arms arm_i = a_i n from i, arm_j = -a_j n from j.
+        const double lever_i = 0.5 * (distance + ri - rj);
+        const double lever_j = 0.5 * (distance - ri + rj);
+        // v_rel = (v_j + w_j x arm_j) - (v_i + w_i x arm_i) = (v_j - v_i) - (a_j w_j + a_i w_i) x n.
+        const Vec3 v_rel = (vj - vi) - (lever_j * wj + lever_i * wi).cross(normal);
+        const Vec3 tangential_increment = (v_rel - v_rel.dot(normal) * normal) * step;
+        double normal_force = 0.0;
 
-      if (kind == InteractionKind::ConcreteLink || kind == InteractionKind::SteelLink) {
-        rotate_with_frame(moment, normal_prev, normal, twist);
-        const Vec3 rotation_increment = (P.angular_velocity[j] - P.angular_velocity[i]) * step;
-        const double opening = distance - h.d_init, opening_prev = distance_prev - h.d_init;
-        const double force_prev = s.normal_force[k];
-        const LinkHistory before = h;
-        double kn, ks, kr, stored_before, stored_after;
-        bool broke;
-        ShearMomentOutcome sm;
-        if (kind == InteractionKind::ConcreteLink) {
-          const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, concrete, tan_phi);
-          kn = c.normal_stiffness;
-          ks = c.shear_stiffness;
-          kr = c.rolling_stiffness;
+        if (kind == InteractionKind::ConcreteLink || kind == InteractionKind::SteelLink) {
+          rotate_with_frame(moment, frame_rotation);
+          const Vec3 rotation_increment = (wj - wi) * step;
+          const double opening = distance - h.d_init, opening_prev = distance_prev - h.d_init;
+          const double force_prev = s.normal_force[k];
+          const LinkHistory before = h;
+          double kn, inverse_ks, inverse_kr, stored_before, stored_after;
+          bool broke;
+          ShearMomentOutcome sm;
           // A virgin link on AB/AE before and after the step stores K_n w^2/2 and
           // dissipates nothing: the common case skips the general energy function.
-          const bool virgin = before.state == LinkState::Elastic && before.max_closure == 0.0 && before.max_opening == 0.0;
-          stored_before = virgin ? 0.5 * c.normal_stiffness * opening_prev * opening_prev
-                                 : concrete_stored_energy(c, before, opening_prev);
-          normal_force = concrete_normal_force(c, h, opening);
-          broke = h.state == LinkState::Broken;
+          const bool virgin = kind == InteractionKind::ConcreteLink && before.state == LinkState::Elastic &&
+                              before.max_closure == 0.0 && before.max_opening == 0.0;
+          ElasticLinkStep elastic;
+          if (virgin && virgin_elastic_link_step(concrete, ri, rj, opening, shear, moment, tangential_increment,
+                                                 rotation_increment, elastic)) {
+            kn = elastic.normal_stiffness;
+            inverse_ks = elastic.inverse_normal_stiffness * inverse_ks_over_kn;
+            const double inverse_mean_radius = young * elastic.inverse_normal_stiffness;
+            inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
+            normal_force = elastic.normal_force;
+            broke = false;
+            sm.moment_dissipated = elastic.moment_dissipated;
+            stored_before = 0.5 * kn * opening_prev * opening_prev;
+            stored_after = 0.5 * kn * opening * opening;
+          } else if (kind == InteractionKind::ConcreteLink) {
+            const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, concrete);
+            kn = c.normal_stiffness;
+            inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
+            const double inverse_mean_radius = young * c.inverse_normal_stiffness;
+            inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
+            stored_before = virgin ? 0.5 * c.normal_stiffness * opening_prev * opening_prev
+                                   : concrete_stored_energy(c, before, opening_prev);
+            normal_force = concrete_normal_force(c, h, opening);
+            broke = h.state == LinkState::Broken;
+            if (!broke) {
+              sm = concrete_shear_moment(c, normal_force, shear, moment, tangential_increment, rotation_increment);
+              if (sm.cohesion_lost) {
+                h.state = LinkState::Broken;  // SPEC 3.2 choice: sliding ends the cohesion
+                broke = true;
+              }
+            }
+            const bool still_virgin = virgin && h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
+            stored_after = broke ? 0.0
+                           : still_virgin ? 0.5 * c.normal_stiffness * opening * opening
+                                          : concrete_stored_energy(c, h, opening);
+          } else {
+            const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, steel);
+            kn = c.normal_stiffness;
+            inverse_ks = 1.0 / c.shear_stiffness;
+            inverse_kr = c.rolling_stiffness > 0.0 ? 1.0 / c.rolling_stiffness : 0.0;
+            stored_before = steel_stored_energy(c, before, opening_prev);
+            normal_force = steel_normal_force(c, h, opening);
+            broke = h.state == LinkState::Broken;
+            if (!broke) sm = steel_shear_moment(c, shear, moment, tangential_increment, rotation_increment);
+            stored_after = broke ? 0.0 : steel_stored_energy(c, h, opening);
+          }
+          // Normal spring: work done on it (trapezoid, exact on each linear branch)
+          // minus the change of its recoverable energy is what plasticity took.
+          const double normal_work = 0.5 * (force_prev + normal_force) * (opening - opening_prev);
+          const double normal_dissipated = normal_work - (stored_after - stored_before);
           if (!broke) {
-            sm = concrete_shear_moment(c, normal_force, shear, moment, tangential_increment, rotation_increment);
-            if (sm.cohesion_lost) {
-              h.state = LinkState::Broken;  // SPEC 3.2 choice: sliding ends the cohesion
-              broke = true;
+            dissipated[0] += sm.sliding_dissipated;
+            dissipated[1] += normal_dissipated + sm.moment_dissipated;
+            dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks + 0.5 * moment.squaredNorm() * inverse_kr;
+          } else {
+            // Rupture: the energy the link held is released, and the pair becomes a
+            // frictional contact (SPEC 3.1, 3.2, 3.4) from this step on.
+            dissipated[2] += normal_dissipated;
+            s.kind[k] = kind = InteractionKind::Contact;
+            dissipated[2] += 0.5 * moment.squaredNorm() * inverse_kr;
+            moment.setZero();
+            touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
+            normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
+            const double limit = friction_limit(normal_force, tan_phi);
+            const double shear_energy = 0.5 * shear.squaredNorm() * inverse_ks;
+            const double magnitude = shear.norm();
+            if (magnitude > limit) shear *= limit / magnitude;
+            dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() * inverse_ks;
+            // A link that breaks in compression hands part of its energy to the contact
+            // it becomes: only the rest is released.
+            const double overlap = touch - distance;
+            if (overlap > 0.0) {
+              dissipated[2] -= 0.5 * kn * overlap * overlap;
+              dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() * inverse_ks;
             }
           }
-          const bool still_virgin = virgin && h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
-          stored_after = broke ? 0.0
-                         : still_virgin ? 0.5 * c.normal_stiffness * opening * opening
-                                        : concrete_stored_energy(c, h, opening);
         } else {
-          const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, steel);
-          kn = c.normal_stiffness;
-          ks = c.shear_stiffness;
-          kr = c.rolling_stiffness;
-          stored_before = steel_stored_energy(c, before, opening_prev);
-          normal_force = steel_normal_force(c, h, opening);
-          broke = h.state == LinkState::Broken;
-          if (!broke) sm = steel_shear_moment(c, shear, moment, tangential_increment, rotation_increment);
-          stored_after = broke ? 0.0 : steel_stored_energy(c, h, opening);
-        }
-        // Normal spring: work done on it (trapezoid, exact on each linear branch)
-        // minus the change of its recoverable energy is what plasticity took.
-        const double normal_work = 0.5 * (force_prev + normal_force) * (opening - opening_prev);
-        const double normal_dissipated = normal_work - (stored_after - stored_before);
-        if (!broke) {
-          dissipated[0] += sm.sliding_dissipated;
-          dissipated[1] += normal_dissipated + sm.moment_dissipated;
-          dissipated[3] += stored_after + 0.5 * shear.squaredNorm() / ks + (kr > 0.0 ? 0.5 * moment.squaredNorm() / kr : 0.0);
-        } else {
-          // Rupture: the energy the link held is released, and the pair becomes a
-          // frictional contact (SPEC 3.1, 3.2, 3.4) from this step on.
-          dissipated[2] += normal_dissipated;
-          s.kind[k] = kind = InteractionKind::Contact;
-          if (kr > 0.0) dissipated[2] += 0.5 * moment.squaredNorm() / kr;
-          moment.setZero();
-          touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
-          normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
-          const double limit = friction_limit(normal_force, tan_phi);
-          const double shear_energy = 0.5 * shear.squaredNorm() / ks;
-          const double magnitude = shear.norm();
-          if (magnitude > limit) shear *= limit / magnitude;
-          dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() / ks;
-          // A link that breaks in compression hands part of its energy to the contact
-          // it becomes: only the rest is released.
+          const double kn = contact_kn(i, j), ks = ks_over_kn * kn;
           const double overlap = touch - distance;
-          if (overlap > 0.0) {
-            dissipated[2] -= 0.5 * kn * overlap * overlap;
-            dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() / ks;
-          }
+          const ContactOutcome out = frictional_contact(overlap, shear, tangential_increment, kn, ks, tan_phi);
+          normal_force = out.normal_force;
+          dissipated[0] += out.dissipated;
+          dissipated[3] += 0.5 * kn * overlap * overlap + (ks > 0.0 ? 0.5 * shear.squaredNorm() / ks : 0.0);
         }
-      } else {
-        const double kn = contact_kn(i, j), ks = ks_over_kn * kn;
-        const double overlap = touch - distance;
-        const ContactOutcome out = frictional_contact(overlap, shear, tangential_increment, kn, ks, tan_phi);
-        normal_force = out.normal_force;
-        dissipated[0] += out.dissipated;
-        dissipated[3] += 0.5 * kn * overlap * overlap + (ks > 0.0 ? 0.5 * shear.squaredNorm() / ks : 0.0);
+        s.normal_force[k] = normal_force;
+        // Force on j: f = -F n + F_s; on i: -f. Torques: arm x force with the arms
+        // along n, so only the shear turns (n x n = 0 is dropped): on i
+        // -a_i (n x F_s) - M, on j -a_j (n x F_s) + M (gather_forces).
+        force_on_first -= -normal_force * normal + shear;
+        torque_on_first -= lever_i * normal.cross(shear) + moment;
       }
-      s.normal_force[k] = normal_force;
-      const Vec3 f = -normal_force * normal + shear;  // on j
-      s.force_on_second[k] = f;
-      s.torque_on_first[k] = arm_i.cross(-f) - moment;
-      s.torque_on_second[k] = arm_j.cross(f) + moment;
+      P.force[p] = force_on_first;
+      P.torque[p] = torque_on_first;
     }
     partial[block] = dissipated;
   });
@@ -482,22 +590,31 @@ void Simulation::compute_body_contact_forces() {
 }
 
 void Simulation::gather_forces() {
+  // The force loop has written each DE's sum over the interactions of which it
+  // is `first`; each DE now adds those of which it is `second`, in increasing
+  // interaction order, from the updated persistent state: f = -F n + F_s and
+  // -a_j (n x F_s) + M, with n and a_j from the same positions (no per-step
+  // result is stored per interaction). Fixed order per DE: bit-identical sums
+  // whatever the thread count.
   const InteractionStore& s = interactions;
   ParticleStore& P = particles;
   const long n = static_cast<long>(P.size());
 #pragma omp parallel for schedule(static)
   for (long p = 0; p < n; ++p) {
-    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-    for (Index e = s.adjacency_offset[p]; e < s.adjacency_offset[p + 1]; ++e) {
-      const Index entry = s.adjacency[e];
-      const Index k = entry >> 1;
-      if (entry & 1u) {
-        force += s.force_on_second[k];
-        torque += s.torque_on_second[k];
-      } else {
-        force -= s.force_on_second[k];
-        torque += s.torque_on_first[k];
-      }
+    Vec3 force = P.force[p], torque = P.torque[p];
+    const Vec3 xj = P.position[p];
+    const double rj = P.radius[p];
+    for (Index e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e) {
+      const Index k = s.second_list[e];
+      const double normal_force = s.normal_force[k];
+      // A contact without force (separated) holds no shear either: nothing to add.
+      if (normal_force == 0.0 && s.kind[k] == InteractionKind::Contact) continue;
+      const Index i = s.first[k];
+      const PairFrame frame = pair_frame(P.position[i], xj);
+      const double lever_j = 0.5 * (frame.distance - P.radius[i] + rj);
+      const Vec3& shear = s.shear_force[k];
+      force += -normal_force * frame.normal + shear;
+      torque += s.moment[k] - lever_j * frame.normal.cross(shear);
     }
     P.force[p] = force;
     P.torque[p] = torque;
@@ -534,10 +651,12 @@ void Simulation::integrate() {
   const double alpha = params.simulation.damping;
   const Vec3 gravity = params.simulation.gravity;
   // Per block: kinetic energy, damping dissipation, gravity work, boundary work;
-  // and the largest squared displacement since the last neighbour build.
+  // and the largest squared speed over the step, whose time integral bounds
+  // every DE's displacement since the last neighbour build (no copy of the
+  // positions at the build is kept: 24 bytes per DE, and a stream per step).
   struct Partial {
     std::array<double, 4> acc{};
-    double max_displacement2 = 0.0;
+    double max_speed2 = 0.0;
   };
   std::vector<Partial> partial(block_count(P.size()));
   for_blocks(P.size(), [&](std::size_t begin, std::size_t end, std::size_t block) {
@@ -551,6 +670,7 @@ void Simulation::integrate() {
       acc[3] -= (P.force[p].dot(P.velocity[p]) + P.torque[p].dot(P.angular_velocity[p])) * step;
       acc[0] += 0.5 * m * P.velocity[p].squaredNorm() + 0.5 * inertia * P.angular_velocity[p].squaredNorm();
       P.position[p] += P.velocity[p] * step;
+      part.max_speed2 = std::max(part.max_speed2, P.velocity[p].squaredNorm());
     } else {
       const Vec3 force = P.force[p] + m * gravity;
       const Vec3 v_old = P.velocity[p], w_old = P.angular_velocity[p];
@@ -575,22 +695,26 @@ void Simulation::integrate() {
       P.velocity[p] = v_new;
       P.angular_velocity[p] = w_new;
       P.position[p] += v_new * step;
+      part.max_speed2 = std::max(part.max_speed2, v_new.squaredNorm());
     }
-    part.max_displacement2 = std::max(part.max_displacement2, (P.position[p] - position_at_build_[p]).squaredNorm());
   }
   });
   std::array<double, 4> sums{};
-  double max_displacement2 = 0.0;
+  double max_speed2 = 0.0;
   for (const Partial& part : partial) {
     for (int a = 0; a < 4; ++a) sums[a] += part.acc[a];
-    max_displacement2 = std::max(max_displacement2, part.max_displacement2);
+    max_speed2 = std::max(max_speed2, part.max_speed2);
   }
   double kinetic = sums[0];
   const EnergyLedger before = energy;
   energy.damping += sums[1];
   energy.gravity_work += sums[2];
   energy.boundary_work += sums[3];
-  max_displacement_ = std::sqrt(max_displacement2);
+  // |x(t) - x(build)| <= sum over the steps of |v| dt <= sum of max |v| dt: a bound,
+  // so the list may be rebuilt a little earlier than needed, never later. The
+  // forces do not depend on when it is rebuilt (a pair leaves or joins the list
+  // only while it is apart, without force or history).
+  max_displacement_ += std::sqrt(max_speed2) * step;
 
   for (Wall& w : walls) {
     // w.force is what the DEs exert on the wall: the wall does minus its power.

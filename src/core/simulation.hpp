@@ -96,11 +96,10 @@ class Simulation {
 
   double skin_ = 0.0;
   double tan_friction_ = 0.0;  // tan(phi) of concrete
-  std::vector<Vec3> position_at_build_;
   std::vector<Vec3> body_position_at_build_;
   std::vector<double> body_rotation_since_build_;  // rad, bound on the rotation angle
   std::vector<Vec3> wall_point_at_build_;
-  double max_displacement_ = 0.0;  // m, largest DE displacement since the last build
+  double max_displacement_ = 0.0;  // m, bound on the largest DE displacement since the last build
   double kinetic_ = 0.0;
   EnergyLedger half_step_ahead_;  // part of the last step's works that lies past t
   double elastic_ = 0.0;

@@ -18,12 +18,14 @@
 namespace demcrete {
 
 // Per-link constants of SPEC 3.1-3.3, derived from the two radii, D_init and
-// the material. Cheap (a few multiplications and divisions): recomputed per
-// link per step rather than stored, so a link costs only its history.
+// the material. Cheap (one division, a few multiplications, given the
+// material factors below): recomputed per link per step rather than stored, so
+// a link costs only its history (docs/performance.md).
 struct ConcreteLinkConstants {
   double mean_radius;            // m, R_avg = (R_i + R_j)/2
   double section;                // m^2, S_int = pi (R_i^2 + R_j^2)/2
   double normal_stiffness;       // N/m, K_n = E R_avg
+  double inverse_normal_stiffness;  // m/N, 1/K_n
   double shear_stiffness;        // N/m, K_s = (ks/kn) K_n
   double rolling_stiffness;      // N m/rad, k_r = beta_r K_s R_avg^2
   // Compression envelope (SPEC 3.1), magnitudes.
@@ -47,36 +49,75 @@ struct ConcreteLinkConstants {
   bool shear_breaks_link;        // SPEC 3.2: a sliding link loses its cohesion
 };
 
+// The material's share of those constants, with the divisions by the law
+// parameters turned into multiplications by reciprocals computed once: an
+// engine builds this once per step, so a link's constants cost one division
+// (1/K_n). Every user of concrete_link_constants goes through it, so the
+// single-link driver, the tests and the engine compute the same bits.
+struct ConcreteMaterial {
+  double young_pa, ks_over_kn, rolling_stiffness;
+  double sigma_c1_pa, eps_c2, inverse_zeta1, inverse_zeta2, unload_ratio;
+  double tension_ratio, rupture_factor, inverse_softening;  // rupture_factor = 1 + zeta
+  double cohesion_pa, tan_friction, moment_limit;
+  bool brittle, shear_breaks_link;
+};
+
 // tan_friction = tan(phi) is passed in so that an engine can compute it once
 // per material instead of once per link per step.
-inline ConcreteLinkConstants concrete_link_constants(double r1, double r2, double d_init,
-                                                     const ConcreteParams& p, double tan_friction) {
+inline ConcreteMaterial concrete_material(const ConcreteParams& p, double tan_friction) {
+  ConcreteMaterial m;
+  m.young_pa = p.young_pa;
+  m.ks_over_kn = p.ks_over_kn;
+  m.rolling_stiffness = p.rolling_stiffness;
+  m.sigma_c1_pa = p.sigma_c1_pa;
+  m.eps_c2 = p.eps_c2;
+  m.inverse_zeta1 = 1.0 / p.zeta1;
+  m.inverse_zeta2 = 1.0 / p.zeta2;
+  m.unload_ratio = p.unload_ratio;
+  m.tension_ratio = p.tension_ratio;
+  m.rupture_factor = 1.0 + p.softening;
+  m.inverse_softening = 1.0 / p.softening;
+  m.cohesion_pa = p.cohesion_pa;
+  m.tan_friction = tan_friction;
+  m.moment_limit = p.moment_limit;
+  m.brittle = p.law == ConcreteLaw::Brittle;
+  m.shear_breaks_link = p.shear_breaks_link;
+  return m;
+}
+
+inline ConcreteLinkConstants concrete_link_constants(double r1, double r2, double d_init, const ConcreteMaterial& m) {
   ConcreteLinkConstants c;
   c.mean_radius = 0.5 * (r1 + r2);
   c.section = 0.5 * kPi * (r1 * r1 + r2 * r2);
-  c.normal_stiffness = p.young_pa * c.mean_radius;
-  c.shear_stiffness = p.ks_over_kn * c.normal_stiffness;
-  c.rolling_stiffness = p.rolling_stiffness * c.shear_stiffness * c.mean_radius * c.mean_radius;
-  c.yield_force = p.sigma_c1_pa * c.section;
-  c.yield_closure = c.yield_force / c.normal_stiffness;
+  c.normal_stiffness = m.young_pa * c.mean_radius;
+  c.inverse_normal_stiffness = 1.0 / c.normal_stiffness;
+  c.shear_stiffness = m.ks_over_kn * c.normal_stiffness;
+  c.rolling_stiffness = m.rolling_stiffness * c.shear_stiffness * c.mean_radius * c.mean_radius;
+  c.yield_force = m.sigma_c1_pa * c.section;
+  c.yield_closure = c.yield_force * c.inverse_normal_stiffness;
   // A calibration with eps_c2 D_init < delta1 would give an empty BC and a
   // negative BC length; clamping keeps the envelope continuous and monotone
   // (BC vanishes, CD starts at B).
-  c.compaction_closure = std::max(p.eps_c2 * d_init, c.yield_closure);
-  c.hardening1_stiffness = c.normal_stiffness / p.zeta1;
-  c.hardening2_stiffness = c.normal_stiffness / p.zeta2;
+  c.compaction_closure = std::max(m.eps_c2 * d_init, c.yield_closure);
+  c.hardening1_stiffness = c.normal_stiffness * m.inverse_zeta1;
+  c.hardening2_stiffness = c.normal_stiffness * m.inverse_zeta2;
   c.compaction_force = c.yield_force + c.hardening1_stiffness * (c.compaction_closure - c.yield_closure);
-  c.unload_ratio = p.unload_ratio;
-  c.tensile_strength = p.tension_ratio * c.yield_force;
-  c.tensile_opening = c.tensile_strength / c.normal_stiffness;
-  c.rupture_opening = c.tensile_opening * (1.0 + p.softening);
-  c.softening_stiffness = c.normal_stiffness / p.softening;
-  c.shear_cohesion = p.cohesion_pa * c.section;
-  c.tan_friction = tan_friction;
-  c.moment_limit_ratio = p.moment_limit;
-  c.brittle = p.law == ConcreteLaw::Brittle;
-  c.shear_breaks_link = p.shear_breaks_link;
+  c.unload_ratio = m.unload_ratio;
+  c.tensile_strength = m.tension_ratio * c.yield_force;
+  c.tensile_opening = c.tensile_strength * c.inverse_normal_stiffness;
+  c.rupture_opening = c.tensile_opening * m.rupture_factor;
+  c.softening_stiffness = c.normal_stiffness * m.inverse_softening;
+  c.shear_cohesion = m.cohesion_pa * c.section;
+  c.tan_friction = m.tan_friction;
+  c.moment_limit_ratio = m.moment_limit;
+  c.brittle = m.brittle;
+  c.shear_breaks_link = m.shear_breaks_link;
   return c;
+}
+
+inline ConcreteLinkConstants concrete_link_constants(double r1, double r2, double d_init,
+                                                     const ConcreteParams& p, double tan_friction) {
+  return concrete_link_constants(r1, r2, d_init, concrete_material(p, tan_friction));
 }
 
 inline ConcreteLinkConstants concrete_link_constants(double r1, double r2, double d_init,
@@ -183,7 +224,9 @@ double concrete_stored_energy(const ConcreteLinkConstants& c, const LinkHistory&
 // by the slip beyond the limit, limit (|v_trial| - limit)/stiffness: the slip
 // (|v_trial| - limit)/stiffness is done against the limit force (SPEC 3.2, 3.3).
 inline double scale_to_limit(Vec3& v, double limit, double stiffness) {
-  const double magnitude = v.norm();
+  const double magnitude2 = v.squaredNorm();
+  if (magnitude2 <= limit * limit) return 0.0;  // the common case needs no square root
+  const double magnitude = std::sqrt(magnitude2);
   if (magnitude <= limit) return 0.0;
   const double dissipated = stiffness > 0.0 ? limit * (magnitude - limit) / stiffness : 0.0;
   v *= limit / magnitude;  // magnitude > limit >= 0
