@@ -35,4 +35,29 @@ inline Simulation bonded_block(std::size_t n_target, bool cohesive = true) {
   return sim;
 }
 
+// Bytes held by the engine's per-DE and per-interaction arrays (capacities).
+struct Footprint {
+  double particle_bytes = 0.0;     // ParticleStore and the per-DE index offsets
+  double interaction_bytes = 0.0;  // InteractionStore arrays and the second-role index
+};
+
+template <class V>
+double capacity_bytes(const V& v) {
+  return static_cast<double>(v.capacity() * sizeof(typename V::value_type));
+}
+
+inline Footprint footprint(const Simulation& sim) {
+  const ParticleStore& P = sim.particles;
+  const InteractionStore& s = sim.interactions;
+  Footprint f;
+  f.particle_bytes = capacity_bytes(P.position) + capacity_bytes(P.velocity) + capacity_bytes(P.angular_velocity) +
+                     capacity_bytes(P.force) + capacity_bytes(P.torque) + capacity_bytes(P.radius) +
+                     capacity_bytes(P.mass) + capacity_bytes(P.inertia) + capacity_bytes(P.material) +
+                     capacity_bytes(P.fixed) + capacity_bytes(s.first_offset) + capacity_bytes(s.second_offset);
+  f.interaction_bytes = capacity_bytes(s.first) + capacity_bytes(s.second) + capacity_bytes(s.kind) +
+                        capacity_bytes(s.history) + capacity_bytes(s.shear_force) + capacity_bytes(s.moment) +
+                        capacity_bytes(s.normal_force) + capacity_bytes(s.second_list);
+  return f;
+}
+
 }  // namespace demcrete::bench

@@ -28,6 +28,10 @@ void BM_BondedBlockStep(benchmark::State& state) {
   state.counters["forces_ns_per_interaction"] = 1e9 * forces / (steps * n_interactions);
   state.counters["DE_steps_per_s"] = static_cast<double>(sim.particles.size()) * steps / wall;
   state.counters["threads"] = omp_get_max_threads();
+  // Memory of the engine's arrays: per DE (its own data plus its links) and per interaction.
+  const bench::Footprint f = bench::footprint(sim);
+  state.counters["bytes_per_DE"] = (f.particle_bytes + f.interaction_bytes) / static_cast<double>(sim.particles.size());
+  state.counters["bytes_per_interaction"] = f.interaction_bytes / n_interactions;
 }
 BENCHMARK(BM_BondedBlockStep)->Arg(20000)->Arg(80000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
