@@ -1,0 +1,123 @@
+// Invariants of the time step's organisation (issue 6, docs/performance.md):
+// the same bits whatever the thread count, whatever the moment the Verlet list
+// is rebuilt, and a per-DE index that matches the store.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <random>
+
+#include "build/lattice.hpp"
+#include "test_helpers.hpp"
+
+namespace demcrete {
+namespace {
+
+// A bonded FCC block crushed from the top, with damping and gravity, through
+// hardening, rupture and new contacts; a few free DEs dropped on it so that
+// frictional contacts form and separate, and the list gets rebuilt.
+Simulation crushed_block() {
+  Simulation sim = test::empty_simulation();
+  sim.params.simulation.cohesive = true;
+  sim.params.simulation.damping = 0.05;
+  sim.params.simulation.gravity = Vec3(0, 0, -9.81);
+  sim.params.concrete.interaction_range = 1.4;
+  const double r = 0.005;
+  const std::vector<Vec3> centres = fcc_block({0.05, 0.05, 0.06}, r);
+  double z_max = 0;
+  for (const Vec3& x : centres) z_max = std::max(z_max, x.z());
+  for (const Vec3& x : centres) {
+    const bool bottom = x.z() < 1.5 * r, top = x.z() > z_max - 0.5 * r;
+    sim.particles.add(x, r, 2400, Material::Concrete, bottom || top, top ? Vec3(0, 0, -8.0) : Vec3::Zero());
+  }
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (int k = 0; k < 20; ++k)
+    sim.particles.add(Vec3(0.05 * u01(rng), 0.05 * u01(rng), z_max + 0.02 + 0.01 * k), 0.004 + 0.002 * u01(rng), 2400,
+                      Material::Concrete, false, Vec3(u01(rng) - 0.5, u01(rng) - 0.5, -3.0));
+  sim.walls.push_back(test::plane(Vec3::Zero(), Vec3::UnitZ(), 20.0));
+  return sim;
+}
+
+void expect_same_bits(const Simulation& a, const Simulation& b) {
+  ASSERT_EQ(a.particles.size(), b.particles.size());
+  for (std::size_t p = 0; p < a.particles.size(); ++p) {
+    for (int d = 0; d < 3; ++d) {
+      ASSERT_EQ(a.particles.position[p][d], b.particles.position[p][d]) << "DE " << p;
+      ASSERT_EQ(a.particles.velocity[p][d], b.particles.velocity[p][d]) << "DE " << p;
+      ASSERT_EQ(a.particles.angular_velocity[p][d], b.particles.angular_velocity[p][d]) << "DE " << p;
+    }
+  }
+  const EnergySnapshot ea = a.energy_snapshot(), eb = b.energy_snapshot();
+  EXPECT_EQ(ea.kinetic, eb.kinetic);
+  EXPECT_EQ(ea.elastic, eb.elastic);
+  EXPECT_EQ(ea.ledger.plastic, eb.ledger.plastic);
+  EXPECT_EQ(ea.ledger.rupture, eb.ledger.rupture);
+  EXPECT_EQ(ea.ledger.friction, eb.ledger.friction);
+  EXPECT_EQ(ea.ledger.damping, eb.ledger.damping);
+}
+
+TEST(StepInvariants, BondedBlockSameBitsWithOneAndTwoThreads) {
+  const int threads = omp_get_max_threads();
+  Simulation one = crushed_block(), two = crushed_block();
+  omp_set_num_threads(1);
+  one.initialise();
+  for (int s = 0; s < 1500; ++s) one.step();
+  omp_set_num_threads(2);
+  two.initialise();
+  for (int s = 0; s < 1500; ++s) two.step();
+  omp_set_num_threads(threads);
+  // The run did go through the cases the fast path does not take.
+  std::size_t broken = 0, hardened = 0;
+  for (const LinkHistory& h : one.interactions.history) {
+    broken += h.state == LinkState::Broken;
+    hardened += (h.flags & kEverHardened) != 0;
+  }
+  EXPECT_GT(broken, 0u);
+  EXPECT_GT(hardened, 0u);
+  EXPECT_GT(one.energy.friction, 0.0);
+  expect_same_bits(one, two);
+}
+
+// The forces do not depend on when the list is rebuilt: pairs join or leave it
+// only while apart, without force or history (docs/performance.md).
+TEST(StepInvariants, SameBitsWhenTheVerletListIsRebuiltEveryStep) {
+  Simulation lazy = crushed_block(), eager = crushed_block();
+  lazy.initialise();
+  eager.initialise();
+  for (int s = 0; s < 1500; ++s) {
+    lazy.step();
+    eager.request_rebuild();
+    eager.step();
+  }
+  EXPECT_GT(lazy.rebuild_count, 1);
+  EXPECT_LT(lazy.rebuild_count, eager.rebuild_count);
+  expect_same_bits(lazy, eager);
+}
+
+// The per-DE index: interactions of DE p as first are [first_offset[p], first_offset[p+1]),
+// as second the entries of second_list, in increasing order.
+TEST(StepInvariants, PerDeIndexMatchesTheStore) {
+  Simulation sim = crushed_block();
+  sim.initialise();
+  for (int s = 0; s < 200; ++s) sim.step();
+  const InteractionStore& st = sim.interactions;
+  const std::size_t n = sim.particles.size();
+  ASSERT_EQ(st.first_offset.size(), n + 1);
+  ASSERT_EQ(st.second_offset.size(), n + 1);
+  ASSERT_EQ(st.first_offset[n], st.size());
+  ASSERT_EQ(st.second_list.size(), st.size());
+  for (std::size_t p = 0; p < n; ++p) {
+    for (Index k = st.first_offset[p]; k < st.first_offset[p + 1]; ++k) {
+      ASSERT_EQ(st.first[k], p);
+    }
+    for (Index e = st.second_offset[p]; e < st.second_offset[p + 1]; ++e) {
+      ASSERT_EQ(st.second[st.second_list[e]], p);
+      if (e > st.second_offset[p]) {
+        ASSERT_LT(st.second_list[e - 1], st.second_list[e]);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace demcrete
