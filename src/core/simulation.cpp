@@ -280,6 +280,19 @@ namespace {
 // the thread count), so the energy sums are the same with any number of threads.
 constexpr std::size_t kForceBlock = 256;
 
+// Interactions per batch of the force loop's kinematics pass (stack arrays).
+constexpr Index kKinematicsBatch = 16;
+
+// What the kinematics pass hands to the law pass, per interaction.
+struct PairKinematics {
+  Vec3 normal;                // n, from i to j
+  Vec3 shear;                 // the stored shear turned with the frame, in the tangent plane
+  Vec3 moment;                // the stored moment turned with the frame
+  Vec3 tangential_increment;  // m, du_s of j relative to i at the contact point
+  Vec3 rotation_increment;    // rad, (w_j - w_i) dt
+  double distance, distance_prev, lever_i, radius_j;
+};
+
 // Unit normal from DE i to DE j and their centre distance. The force loop and
 // the gather of the `second` DEs both call this on the same positions, so they
 // get the same bits and the pair's forces cancel exactly (momentum).
@@ -368,151 +381,181 @@ void Simulation::compute_interaction_forces() {
       const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.angular_velocity[i];
       const double ri = P.radius[i];
       Vec3 force_on_first = Vec3::Zero(), torque_on_first = Vec3::Zero();
-      for (Index k = s.first_offset[p]; k < s.first_offset[p + 1]; ++k) {
-        const Index j = s.second[k];
-        const PairFrame frame = pair_frame(xi, P.position[j]);
-        const Vec3& normal = frame.normal;
-        const double distance = frame.distance;
-        const double rj = P.radius[j];
-        LinkHistory& h = s.history[k];
-        InteractionKind kind = s.kind[k];
-        double touch = 0.0;
-        if (kind == InteractionKind::Contact) {
-          touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0);
-          if (distance >= touch) {
-            // Separated: the Coulomb limit has dropped to zero, so whatever the shear
-            // spring still held slips away (friction); the history starts afresh.
-            // No force: the gather of `second` skips contacts with a zero normal force.
-            if (s.shear_force[k].squaredNorm() > 0.0 && ks_over_kn > 0.0)
-              dissipated[0] += 0.5 * s.shear_force[k].squaredNorm() / (ks_over_kn * contact_kn(i, j));
-            s.shear_force[k].setZero();
-            s.moment[k].setZero();
-            s.normal_force[k] = 0.0;
-            continue;
-          }
+      // Two passes over batches of the DE's interactions. The kinematics (two
+      // distances, the frame rotation of the history vectors, the relative
+      // velocity) are branch-free and independent from one interaction to the
+      // next, so computing them for the whole batch first lets the processor
+      // overlap their long chains of square roots and divisions; the law, with
+      // its branches, follows. Same arithmetic as one pass (same bits).
+      const Index k_end = s.first_offset[p + 1];
+      for (Index k_batch = s.first_offset[p]; k_batch < k_end; k_batch += kKinematicsBatch) {
+        const Index batch_end = std::min<Index>(k_end, k_batch + kKinematicsBatch);
+        PairKinematics kinematics[kKinematicsBatch];
+        for (Index k = k_batch; k < batch_end; ++k) {
+          PairKinematics& q = kinematics[k - k_batch];
+          const Index j = s.second[k];
+          const PairFrame frame = pair_frame(xi, P.position[j]);
+          const Vec3& normal = frame.normal;
+          const double distance = frame.distance;
+          const double rj = P.radius[j];
+          const Vec3 vj = P.velocity[j], wj = P.angular_velocity[j];
+          // Positions one step back (leapfrog: x(t - dt) = x(t) - v(t - dt/2) dt) give the
+          // previous normal and distance: history vectors turn with the frame.
+          const Vec3 d_prev = frame.branch - (vj - vi) * step;
+          const double distance_prev = d_prev.norm();
+          const Vec3 normal_prev = d_prev * (1.0 / distance_prev);
+          const double twist = 0.5 * (wi + wj).dot(normal) * step;
+          const Vec3 frame_rotation = normal_prev.cross(normal) + twist * normal;
+          q.shear = s.shear_force[k];
+          rotate_with_frame(q.shear, frame_rotation);
+          q.shear -= q.shear.dot(normal) * normal;
+          q.moment = s.moment[k];  // zero for a contact
+          rotate_with_frame(q.moment, frame_rotation);
+          // Contact point: the middle of the overlap (or of the gap, for a link);
+          // lever arms arm_i = a_i n from i, arm_j = -a_j n from j.
+          const double lever_i = 0.5 * (distance + ri - rj);
+          const double lever_j = 0.5 * (distance - ri + rj);
+          // v_rel = (v_j + w_j x arm_j) - (v_i + w_i x arm_i) = (v_j - v_i) - (a_j w_j + a_i w_i) x n.
+          const Vec3 v_rel = (vj - vi) - (lever_j * wj + lever_i * wi).cross(normal);
+          q.tangential_increment = (v_rel - v_rel.dot(normal) * normal) * step;
+          q.rotation_increment = (wj - wi) * step;
+          q.normal = normal;
+          q.distance = distance;
+          q.distance_prev = distance_prev;
+          q.lever_i = lever_i;
+          q.radius_j = rj;
         }
-        const Vec3 vj = P.velocity[j], wj = P.angular_velocity[j];
-        // Positions one step back (leapfrog: x(t - dt) = x(t) - v(t - dt/2) dt) give the
-        // previous normal and distance: history vectors turn with the frame.
-        const Vec3 d_prev = frame.branch - (vj - vi) * step;
-        const double distance_prev = d_prev.norm();
-        const Vec3 normal_prev = d_prev * (1.0 / distance_prev);
-        const double twist = 0.5 * (wi + wj).dot(normal) * step;
-        const Vec3 frame_rotation = normal_prev.cross(normal) + twist * normal;
-        Vec3& shear = s.shear_force[k];
-        Vec3& moment = s.moment[k];
-        rotate_with_frame(shear, frame_rotation);
-        shear -= shear.dot(normal) * normal;
-        // Contact point: the middle of the overlap (or of the gap, for a link);
-        // lever arms arm_i = a_i n from i, arm_j = -a_j n from j.
-        const double lever_i = 0.5 * (distance + ri - rj);
-        const double lever_j = 0.5 * (distance - ri + rj);
-        // v_rel = (v_j + w_j x arm_j) - (v_i + w_i x arm_i) = (v_j - v_i) - (a_j w_j + a_i w_i) x n.
-        const Vec3 v_rel = (vj - vi) - (lever_j * wj + lever_i * wi).cross(normal);
-        const Vec3 tangential_increment = (v_rel - v_rel.dot(normal) * normal) * step;
-        double normal_force = 0.0;
+        for (Index k = k_batch; k < batch_end; ++k) {
+          const PairKinematics& q = kinematics[k - k_batch];
+          const Index j = s.second[k];
+          const Vec3& normal = q.normal;
+          const double distance = q.distance, distance_prev = q.distance_prev, lever_i = q.lever_i;
+          const double rj = q.radius_j;
+          LinkHistory& h = s.history[k];
+          InteractionKind kind = s.kind[k];
+          double touch = 0.0;
+          if (kind == InteractionKind::Contact) {
+            touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0);
+            if (distance >= touch) {
+              // Separated: the Coulomb limit has dropped to zero, so whatever the shear
+              // spring still held slips away (friction); the history starts afresh.
+              // No force: the gather of `second` skips contacts with a zero normal force.
+              if (s.shear_force[k].squaredNorm() > 0.0 && ks_over_kn > 0.0)
+                dissipated[0] += 0.5 * s.shear_force[k].squaredNorm() / (ks_over_kn * contact_kn(i, j));
+              s.shear_force[k].setZero();
+              s.moment[k].setZero();
+              s.normal_force[k] = 0.0;
+              continue;
+            }
+          }
+          Vec3& shear = s.shear_force[k];
+          Vec3& moment = s.moment[k];
+          shear = q.shear;
+          const Vec3& tangential_increment = q.tangential_increment;
+          double normal_force = 0.0;
 
-        if (kind == InteractionKind::ConcreteLink || kind == InteractionKind::SteelLink) {
-          rotate_with_frame(moment, frame_rotation);
-          const Vec3 rotation_increment = (wj - wi) * step;
-          const double opening = distance - h.d_init, opening_prev = distance_prev - h.d_init;
-          const double force_prev = s.normal_force[k];
-          const LinkHistory before = h;
-          double kn, inverse_ks, inverse_kr, stored_before, stored_after;
-          bool broke;
-          ShearMomentOutcome sm;
-          // A virgin link on AB/AE before and after the step stores K_n w^2/2 and
-          // dissipates nothing: the common case skips the general energy function.
-          const bool virgin = kind == InteractionKind::ConcreteLink && before.state == LinkState::Elastic &&
-                              before.max_closure == 0.0 && before.max_opening == 0.0;
-          ElasticLinkStep elastic;
-          if (virgin && virgin_elastic_link_step(concrete, ri, rj, opening, shear, moment, tangential_increment,
-                                                 rotation_increment, elastic)) {
-            kn = elastic.normal_stiffness;
-            inverse_ks = elastic.inverse_normal_stiffness * inverse_ks_over_kn;
-            const double inverse_mean_radius = young * elastic.inverse_normal_stiffness;
-            inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
-            normal_force = elastic.normal_force;
-            broke = false;
-            sm.moment_dissipated = elastic.moment_dissipated;
-            stored_before = 0.5 * kn * opening_prev * opening_prev;
-            stored_after = 0.5 * kn * opening * opening;
-          } else if (kind == InteractionKind::ConcreteLink) {
-            const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, concrete);
-            kn = c.normal_stiffness;
-            inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
-            const double inverse_mean_radius = young * c.inverse_normal_stiffness;
-            inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
-            stored_before = virgin ? 0.5 * c.normal_stiffness * opening_prev * opening_prev
-                                   : concrete_stored_energy(c, before, opening_prev);
-            normal_force = concrete_normal_force(c, h, opening);
-            broke = h.state == LinkState::Broken;
+          if (kind == InteractionKind::ConcreteLink || kind == InteractionKind::SteelLink) {
+            moment = q.moment;
+            const Vec3& rotation_increment = q.rotation_increment;
+            const double opening = distance - h.d_init, opening_prev = distance_prev - h.d_init;
+            const double force_prev = s.normal_force[k];
+            const LinkHistory before = h;
+            double kn, inverse_ks, inverse_kr, stored_before, stored_after;
+            bool broke;
+            ShearMomentOutcome sm;
+            // A virgin link on AB/AE before and after the step stores K_n w^2/2 and
+            // dissipates nothing: the common case skips the general energy function.
+            const bool virgin = kind == InteractionKind::ConcreteLink && before.state == LinkState::Elastic &&
+                                before.max_closure == 0.0 && before.max_opening == 0.0;
+            ElasticLinkStep elastic;
+            if (virgin && virgin_elastic_link_step(concrete, ri, rj, opening, shear, moment, tangential_increment,
+                                                   rotation_increment, elastic)) {
+              kn = elastic.normal_stiffness;
+              inverse_ks = elastic.inverse_normal_stiffness * inverse_ks_over_kn;
+              const double inverse_mean_radius = young * elastic.inverse_normal_stiffness;
+              inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
+              normal_force = elastic.normal_force;
+              broke = false;
+              sm.moment_dissipated = elastic.moment_dissipated;
+              stored_before = 0.5 * kn * opening_prev * opening_prev;
+              stored_after = 0.5 * kn * opening * opening;
+            } else if (kind == InteractionKind::ConcreteLink) {
+              const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, concrete);
+              kn = c.normal_stiffness;
+              inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
+              const double inverse_mean_radius = young * c.inverse_normal_stiffness;
+              inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
+              stored_before = virgin ? 0.5 * c.normal_stiffness * opening_prev * opening_prev
+                                     : concrete_stored_energy(c, before, opening_prev);
+              normal_force = concrete_normal_force(c, h, opening);
+              broke = h.state == LinkState::Broken;
+              if (!broke) {
+                sm = concrete_shear_moment(c, normal_force, shear, moment, tangential_increment, rotation_increment);
+                if (sm.cohesion_lost) {
+                  h.state = LinkState::Broken;  // SPEC 3.2 choice: sliding ends the cohesion
+                  broke = true;
+                }
+              }
+              const bool still_virgin = virgin && h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
+              stored_after = broke ? 0.0
+                             : still_virgin ? 0.5 * c.normal_stiffness * opening * opening
+                                            : concrete_stored_energy(c, h, opening);
+            } else {
+              const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, steel);
+              kn = c.normal_stiffness;
+              inverse_ks = 1.0 / c.shear_stiffness;
+              inverse_kr = c.rolling_stiffness > 0.0 ? 1.0 / c.rolling_stiffness : 0.0;
+              stored_before = steel_stored_energy(c, before, opening_prev);
+              normal_force = steel_normal_force(c, h, opening);
+              broke = h.state == LinkState::Broken;
+              if (!broke) sm = steel_shear_moment(c, shear, moment, tangential_increment, rotation_increment);
+              stored_after = broke ? 0.0 : steel_stored_energy(c, h, opening);
+            }
+            // Normal spring: work done on it (trapezoid, exact on each linear branch)
+            // minus the change of its recoverable energy is what plasticity took.
+            const double normal_work = 0.5 * (force_prev + normal_force) * (opening - opening_prev);
+            const double normal_dissipated = normal_work - (stored_after - stored_before);
             if (!broke) {
-              sm = concrete_shear_moment(c, normal_force, shear, moment, tangential_increment, rotation_increment);
-              if (sm.cohesion_lost) {
-                h.state = LinkState::Broken;  // SPEC 3.2 choice: sliding ends the cohesion
-                broke = true;
+              dissipated[0] += sm.sliding_dissipated;
+              dissipated[1] += normal_dissipated + sm.moment_dissipated;
+              dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks + 0.5 * moment.squaredNorm() * inverse_kr;
+            } else {
+              // Rupture: the energy the link held is released, and the pair becomes a
+              // frictional contact (SPEC 3.1, 3.2, 3.4) from this step on.
+              dissipated[2] += normal_dissipated;
+              s.kind[k] = kind = InteractionKind::Contact;
+              dissipated[2] += 0.5 * moment.squaredNorm() * inverse_kr;
+              moment.setZero();
+              touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
+              normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
+              const double limit = friction_limit(normal_force, tan_phi);
+              const double shear_energy = 0.5 * shear.squaredNorm() * inverse_ks;
+              const double magnitude = shear.norm();
+              if (magnitude > limit) shear *= limit / magnitude;
+              dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() * inverse_ks;
+              // A link that breaks in compression hands part of its energy to the contact
+              // it becomes: only the rest is released.
+              const double overlap = touch - distance;
+              if (overlap > 0.0) {
+                dissipated[2] -= 0.5 * kn * overlap * overlap;
+                dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() * inverse_ks;
               }
             }
-            const bool still_virgin = virgin && h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
-            stored_after = broke ? 0.0
-                           : still_virgin ? 0.5 * c.normal_stiffness * opening * opening
-                                          : concrete_stored_energy(c, h, opening);
           } else {
-            const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, steel);
-            kn = c.normal_stiffness;
-            inverse_ks = 1.0 / c.shear_stiffness;
-            inverse_kr = c.rolling_stiffness > 0.0 ? 1.0 / c.rolling_stiffness : 0.0;
-            stored_before = steel_stored_energy(c, before, opening_prev);
-            normal_force = steel_normal_force(c, h, opening);
-            broke = h.state == LinkState::Broken;
-            if (!broke) sm = steel_shear_moment(c, shear, moment, tangential_increment, rotation_increment);
-            stored_after = broke ? 0.0 : steel_stored_energy(c, h, opening);
-          }
-          // Normal spring: work done on it (trapezoid, exact on each linear branch)
-          // minus the change of its recoverable energy is what plasticity took.
-          const double normal_work = 0.5 * (force_prev + normal_force) * (opening - opening_prev);
-          const double normal_dissipated = normal_work - (stored_after - stored_before);
-          if (!broke) {
-            dissipated[0] += sm.sliding_dissipated;
-            dissipated[1] += normal_dissipated + sm.moment_dissipated;
-            dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks + 0.5 * moment.squaredNorm() * inverse_kr;
-          } else {
-            // Rupture: the energy the link held is released, and the pair becomes a
-            // frictional contact (SPEC 3.1, 3.2, 3.4) from this step on.
-            dissipated[2] += normal_dissipated;
-            s.kind[k] = kind = InteractionKind::Contact;
-            dissipated[2] += 0.5 * moment.squaredNorm() * inverse_kr;
-            moment.setZero();
-            touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
-            normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
-            const double limit = friction_limit(normal_force, tan_phi);
-            const double shear_energy = 0.5 * shear.squaredNorm() * inverse_ks;
-            const double magnitude = shear.norm();
-            if (magnitude > limit) shear *= limit / magnitude;
-            dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() * inverse_ks;
-            // A link that breaks in compression hands part of its energy to the contact
-            // it becomes: only the rest is released.
+            const double kn = contact_kn(i, j), ks = ks_over_kn * kn;
             const double overlap = touch - distance;
-            if (overlap > 0.0) {
-              dissipated[2] -= 0.5 * kn * overlap * overlap;
-              dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() * inverse_ks;
-            }
+            const ContactOutcome out = frictional_contact(overlap, shear, tangential_increment, kn, ks, tan_phi);
+            normal_force = out.normal_force;
+            dissipated[0] += out.dissipated;
+            dissipated[3] += 0.5 * kn * overlap * overlap + (ks > 0.0 ? 0.5 * shear.squaredNorm() / ks : 0.0);
           }
-        } else {
-          const double kn = contact_kn(i, j), ks = ks_over_kn * kn;
-          const double overlap = touch - distance;
-          const ContactOutcome out = frictional_contact(overlap, shear, tangential_increment, kn, ks, tan_phi);
-          normal_force = out.normal_force;
-          dissipated[0] += out.dissipated;
-          dissipated[3] += 0.5 * kn * overlap * overlap + (ks > 0.0 ? 0.5 * shear.squaredNorm() / ks : 0.0);
+          s.normal_force[k] = normal_force;
+          // Force on j: f = -F n + F_s; on i: -f. Torques: arm x force with the arms
+          // along n, so only the shear turns (n x n = 0 is dropped): on i
+          // -a_i (n x F_s) - M, on j -a_j (n x F_s) + M (gather_forces).
+          force_on_first -= -normal_force * normal + shear;
+          torque_on_first -= lever_i * normal.cross(shear) + moment;
         }
-        s.normal_force[k] = normal_force;
-        // Force on j: f = -F n + F_s; on i: -f. Torques: arm x force with the arms
-        // along n, so only the shear turns (n x n = 0 is dropped): on i
-        // -a_i (n x F_s) - M, on j -a_j (n x F_s) + M (gather_forces).
-        force_on_first -= -normal_force * normal + shear;
-        torque_on_first -= lever_i * normal.cross(shear) + moment;
       }
       P.force[p] = force_on_first;
       P.torque[p] = torque_on_first;
