@@ -14,6 +14,16 @@ void InteractionStore::clear() {
   normal_force.clear();
 }
 
+void InteractionStore::reserve(std::size_t n) {
+  first.reserve(n);
+  second.reserve(n);
+  kind.reserve(n);
+  history.reserve(n);
+  shear_force.reserve(n);
+  moment.reserve(n);
+  normal_force.reserve(n);
+}
+
 void InteractionStore::push(Index a, Index b, InteractionKind k, const LinkHistory& h) {
   assert(a < b);
   first.push_back(a);

@@ -34,6 +34,7 @@ struct InteractionStore {
 
   std::size_t size() const { return first.size(); }
   void clear();
+  void reserve(std::size_t n);
   // Appends an interaction with zero history (keep the list sorted: see merge).
   void push(Index a, Index b, InteractionKind k, const LinkHistory& h = {});
   void build_adjacency(std::size_t n_particles);

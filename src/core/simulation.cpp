@@ -88,7 +88,9 @@ void Simulation::create_cohesive_links() {
   std::sort(rebar.begin(), rebar.end(), [](const CandidatePair& a, const CandidatePair& b) {
     return a.first != b.first ? a.first < b.first : a.second < b.second;
   });
-  // Merge both sorted lists into the sorted store.
+  // Merge both sorted lists into the sorted store (reserved at once: no growth
+  // by doubling, which would hold the arrays twice at the peak).
+  interactions.reserve(pairs.size() + rebar.size());
   std::size_t r = 0;
   auto less = [](const CandidatePair& a, const CandidatePair& b) {
     return a.first != b.first ? a.first < b.first : a.second < b.second;
@@ -137,61 +139,76 @@ void Simulation::rebuild_neighbours() {
   // Merge the sorted candidate pairs with the sorted store: links (intact or
   // broken) are kept for good; contacts are kept, with their shear history,
   // while their pair is still a candidate; new candidates start as contacts.
-  const InteractionStore& old = interactions;
-  auto key_old = [&](std::size_t k) { return (std::uint64_t(old.first[k]) << 32) | old.second[k]; };
-  auto key_new = [&](std::size_t k) {
-    return (std::uint64_t(pair_buffer_[k].first) << 32) | pair_buffer_[k].second;
+  // In place, so that the store is never held twice (the peak memory of a run):
+  // (1) one forward walk compacts the kept interactions to the front of the
+  // store and the new candidates to the front of the candidate buffer (both stay
+  // sorted, their keys are disjoint); (2) each array grows to its exact final
+  // size, one at a time, and a backward merge interleaves the two.
+  InteractionStore& s = interactions;
+  auto key_store = [&](std::size_t k) { return (std::uint64_t(s.first[k]) << 32) | s.second[k]; };
+  auto key_pair = [&](std::size_t c) {
+    return (std::uint64_t(pair_buffer_[c].first) << 32) | pair_buffer_[c].second;
   };
   auto persistent = [&](std::size_t k) {
-    return old.kind[k] != InteractionKind::Contact || (old.history[k].flags & (kWasCohesive | kWasSteel));
+    return s.kind[k] != InteractionKind::Contact || (s.history[k].flags & (kWasCohesive | kWasSteel));
   };
-  // One walk over both sorted lists; keep(k) for an interaction carried over,
-  // add(c) for a new candidate. Run twice: to count, then to fill storage of
-  // exactly that size (no growth slack in the store).
-  auto walk = [&](auto&& keep, auto&& add) {
+  std::size_t kept = 0, added = 0;
+  auto keep = [&](std::size_t k) {  // kept <= k: a forward copy is safe
+    s.first[kept] = s.first[k];
+    s.second[kept] = s.second[k];
+    s.kind[kept] = s.kind[k];
+    s.history[kept] = s.history[k];
+    s.shear_force[kept] = s.shear_force[k];
+    s.moment[kept] = s.moment[k];
+    s.normal_force[kept] = s.normal_force[k];
+    ++kept;
+  };
+  {
     std::size_t a = 0, c = 0;
-    while (a < old.size() || c < pair_buffer_.size()) {
-      if (c == pair_buffer_.size() || (a < old.size() && key_old(a) < key_new(c))) {
+    const std::size_t n_old = s.size(), n_pairs = pair_buffer_.size();
+    while (a < n_old || c < n_pairs) {
+      if (c == n_pairs || (a < n_old && key_store(a) < key_pair(c))) {
         if (persistent(a)) keep(a);
         ++a;
-      } else if (a == old.size() || key_new(c) < key_old(a)) {
-        add(c);
+      } else if (a == n_old || key_pair(c) < key_store(a)) {
+        pair_buffer_[added++] = pair_buffer_[c];  // added <= c
         ++c;
       } else {
-        keep(a);
+        keep(a);  // a contact whose pair is still a candidate, or a link
         ++a;
         ++c;
       }
     }
+  }
+  const std::size_t total = kept + added;
+  // Backward merge of store[0, kept) and the new pairs [0, added) into [0, total),
+  // one array at a time: `from_store` says, for each output slot from the end,
+  // whether it takes the next store entry (true) or the next new pair.
+  std::vector<bool> from_store(total);
+  {
+    std::size_t a = kept, c = added;
+    for (std::size_t out = total; out-- > 0;) {
+      from_store[out] = c == 0 || (a > 0 && key_store(a - 1) > key_pair(c - 1));
+      if (from_store[out]) --a; else --c;
+    }
+  }
+  auto merge_array = [&](auto& v, auto&& value_of_pair) {
+    v.reserve(total);  // exact: no growth slack
+    v.resize(std::max(v.size(), total));
+    std::size_t a = kept, c = added;
+    for (std::size_t out = total; out-- > 0;) {
+      if (from_store[out]) v[out] = v[--a];
+      else v[out] = value_of_pair(--c);
+    }
+    v.resize(total);
   };
-  std::size_t merged_size = 0;
-  walk([&](std::size_t) { ++merged_size; }, [&](std::size_t) { ++merged_size; });
-  InteractionStore merged;
-  merged.first.reserve(merged_size);
-  merged.second.reserve(merged_size);
-  merged.kind.reserve(merged_size);
-  merged.history.reserve(merged_size);
-  merged.shear_force.reserve(merged_size);
-  merged.moment.reserve(merged_size);
-  merged.normal_force.reserve(merged_size);
-  walk(
-      [&](std::size_t k) {
-        merged.first.push_back(old.first[k]);
-        merged.second.push_back(old.second[k]);
-        merged.kind.push_back(old.kind[k]);
-        merged.history.push_back(old.history[k]);
-        merged.shear_force.push_back(old.shear_force[k]);
-        merged.moment.push_back(old.moment[k]);
-        merged.normal_force.push_back(old.normal_force[k]);
-      },
-      [&](std::size_t c) { merged.push(pair_buffer_[c].first, pair_buffer_[c].second, InteractionKind::Contact); });
-  interactions.first = std::move(merged.first);
-  interactions.second = std::move(merged.second);
-  interactions.kind = std::move(merged.kind);
-  interactions.history = std::move(merged.history);
-  interactions.shear_force = std::move(merged.shear_force);
-  interactions.moment = std::move(merged.moment);
-  interactions.normal_force = std::move(merged.normal_force);
+  merge_array(s.first, [&](std::size_t c) { return pair_buffer_[c].first; });
+  merge_array(s.second, [&](std::size_t c) { return pair_buffer_[c].second; });
+  merge_array(s.kind, [](std::size_t) { return InteractionKind::Contact; });
+  merge_array(s.history, [](std::size_t) { return LinkHistory{}; });
+  merge_array(s.shear_force, [](std::size_t) { return Vec3(Vec3::Zero()); });
+  merge_array(s.moment, [](std::size_t) { return Vec3(Vec3::Zero()); });
+  merge_array(s.normal_force, [](std::size_t) { return 0.0; });
   interactions.build_adjacency(particles.size());
 
   rebuild_body_contacts();
