@@ -2,9 +2,12 @@
 // does not depend on the thread count, and partial results are combined in
 // block order, so sums come out bit-identical with 1 or N threads.
 #pragma once
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -23,6 +26,44 @@ void for_blocks(std::size_t n, std::size_t block, Fn&& fn) {
   for (long b = 0; b < nb; ++b) {
     const std::size_t begin = static_cast<std::size_t>(b) * block;
     fn(begin, std::min(n, begin + block), static_cast<std::size_t>(b));
+  }
+}
+
+// As for_blocks, but the blocks are handed to the threads in contiguous runs of
+// about equal total work: item i costs (work_prefix[i+1] - work_prefix[i]) + 1,
+// work_prefix of size n + 1 and non-decreasing (e.g. a CSR offset array: the
+// interactions of each DE). The blocks themselves are the same fixed blocks, and
+// which thread runs a block does not change what it computes, so results do not
+// depend on the thread count.
+template <class Offset, class Fn>
+void for_blocks_balanced(std::size_t n, std::size_t block, const std::vector<Offset>& work_prefix, Fn&& fn) {
+  const std::size_t nb = block_count(n, block);
+  // Cumulative work before block b; strictly increasing in b (each item costs >= 1).
+  auto work_before = [&](std::size_t b) {
+    const std::size_t i = std::min(n, b * block);
+    return static_cast<std::uint64_t>(work_prefix[i]) + i;
+  };
+  const std::uint64_t total = work_before(nb);
+#pragma omp parallel
+  {
+    const auto threads = static_cast<std::uint64_t>(omp_get_num_threads());
+    const auto thread = static_cast<std::uint64_t>(omp_get_thread_num());
+    // First block whose cumulative work reaches thread t's share: t = 0 gives 0,
+    // t = threads gives nb, so every block goes to exactly one thread.
+    auto first_block = [&](std::uint64_t t) {
+      const std::uint64_t target = total * t / threads;
+      std::size_t lo = 0, hi = nb;
+      while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (work_before(mid) >= target) hi = mid; else lo = mid + 1;
+      }
+      return lo;
+    };
+    const std::size_t last = first_block(thread + 1);
+    for (std::size_t b = first_block(thread); b < last; ++b) {
+      const std::size_t begin = b * block;
+      fn(begin, std::min(n, begin + block), b);
+    }
   }
 }
 

@@ -391,7 +391,9 @@ void Simulation::compute_interaction_forces() {
   // stored at this step's positions (deterministic sums).
   const std::size_t n = P.size();
   std::vector<std::array<double, 4>> partial(block_count(n, kForceBlock));
-  for_blocks(n, kForceBlock, [&](std::size_t begin, std::size_t end, std::size_t block) {
+  // Threads take runs of blocks of equal interaction counts (first-role links are
+  // fewer at the high-index end of a lattice-ordered block).
+  for_blocks_balanced(n, kForceBlock, s.first_offset, [&](std::size_t begin, std::size_t end, std::size_t block) {
     std::array<double, 4> dissipated{};  // friction, plastic, rupture, stored
     for (std::size_t p = begin; p < end; ++p) {
       const Index i = static_cast<Index>(p);
@@ -658,27 +660,28 @@ void Simulation::gather_forces() {
   // whatever the thread count.
   const InteractionStore& s = interactions;
   ParticleStore& P = particles;
-  const long n = static_cast<long>(P.size());
-#pragma omp parallel for schedule(static)
-  for (long p = 0; p < n; ++p) {
-    Vec3 force = P.force[p], torque = P.torque[p];
-    const Vec3 xj = P.position[p];
-    const double rj = P.radius[p];
-    for (Index e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e) {
-      const Index k = s.second_list[e];
-      const double normal_force = s.normal_force[k];
-      // A contact without force (separated) holds no shear either: nothing to add.
-      if (normal_force == 0.0 && s.kind[k] == InteractionKind::Contact) continue;
-      const Index i = s.first[k];
-      const PairFrame frame = pair_frame(P.position[i], xj);
-      const double lever_j = 0.5 * (frame.distance - P.radius[i] + rj);
-      const Vec3& shear = s.shear_force[k];
-      force += -normal_force * frame.normal + shear;
-      torque += s.moment[k] - lever_j * frame.normal.cross(shear);
+  // Threads take runs of blocks of equal second-role counts.
+  for_blocks_balanced(P.size(), kForceBlock, s.second_offset, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t p = begin; p < end; ++p) {
+      Vec3 force = P.force[p], torque = P.torque[p];
+      const Vec3 xj = P.position[p];
+      const double rj = P.radius[p];
+      for (Index e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e) {
+        const Index k = s.second_list[e];
+        const double normal_force = s.normal_force[k];
+        // A contact without force (separated) holds no shear either: nothing to add.
+        if (normal_force == 0.0 && s.kind[k] == InteractionKind::Contact) continue;
+        const Index i = s.first[k];
+        const PairFrame frame = pair_frame(P.position[i], xj);
+        const double lever_j = 0.5 * (frame.distance - P.radius[i] + rj);
+        const Vec3& shear = s.shear_force[k];
+        force += -normal_force * frame.normal + shear;
+        torque += s.moment[k] - lever_j * frame.normal.cross(shear);
+      }
+      P.force[p] = force;
+      P.torque[p] = torque;
     }
-    P.force[p] = force;
-    P.torque[p] = torque;
-  }
+  });
   // Wall and body contacts: few, added in list order (deterministic).
   for (Wall& w : walls) w.force.setZero();
   for (RigidBody& b : bodies) {
