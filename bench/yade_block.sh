@@ -20,6 +20,7 @@ steps = $steps
 cohesive = true
 damping = 0.1
 vtk_every = -1
+series_every = 100       # series rows (link statistics, a serial pass) every 100 steps, not every step
 [particles]
 file = "block.csv"
 [concrete]
