@@ -41,7 +41,9 @@ check(v[-1] < 0.95 * v0, f"missile not decelerating: {v[-1]} m/s")
 check(all(v[k + 1] <= v[k] + 1e-12 for k in range(len(v) - 1) if force[k + 1] >= 0), "velocity rises under a braking force")
 check(s["broken_fraction"] > 0.0, "no link broke")
 check(s["max_penetration_m"] > 0.0, "no penetration")
-check(s["perforated"] is False, "a 2 kg missile perforated in 0.4 ms")
+# Kinematic bound: the nose cannot travel more than v0 t_end (60 mm) < the thickness (100 mm).
+check(s["max_penetration_m"] <= v0 * t[-1] - standoff + 1e-9, "penetration beyond v0 t")
+check(s["perforated"] is False, "perforated although v0 t is less than the thickness")
 check(s["slab"]["max_concrete_steel_overlap_ratio"] <= 1e-3 + 1e-12, "concrete overlapping a bar")
 check(s["slab"]["n_rebar_des"] == 4 * 6 * 36, "rebar DEs")
 
