@@ -134,7 +134,8 @@ class ImpactRun : public PreparedRun {
                                  for (const BodyContact& c : s.body_contacts) n += c.normal_force < 0.0;
                                  return n;
                                }});
-    add_standard_outputs(control, true);
+    // The link-state maxima come from the statistics each series sample computes.
+    add_standard_outputs(control, true, [this](const Simulation& s, const LinkStatistics& st) { track_fractions(s, st); });
 
     const fs::path out(settings.out_dir);
     fs::create_directories(out / "sections");
@@ -145,7 +146,6 @@ class ImpactRun : public PreparedRun {
         max_penetration_ = pen;
         time_of_max_penetration_ = s.time;
       }
-      if (s.step_count % control.series_every == 0) track_fractions(s);
       while (next_section < std::size(kSectionTimes) && s.time >= kSectionTimes[next_section] - 0.5 * s.dt) {
         write_section(out / "sections", kSectionTimes[next_section]);
         ++next_section;
@@ -173,7 +173,7 @@ class ImpactRun : public PreparedRun {
       return false;
     };
     const LoopResult loop = run_loop(sim_, control, settings);
-    track_fractions(sim_);
+    track_fractions(sim_, link_statistics(sim_));
     write_section(out / "sections", -1.0);
     write_final_csv((out / "final.csv").string(), sim_);
     write_damage_csv((out / "damage.csv").string());
@@ -197,8 +197,7 @@ class ImpactRun : public PreparedRun {
   }
 
  private:
-  void track_fractions(const Simulation& s) {
-    const LinkStatistics st = link_statistics(s);
+  void track_fractions(const Simulation& s, const LinkStatistics& st) {
     const double hardening = st.fraction(st.hardening()), tension = st.fraction(st.in_tension);
     if (hardening > hardening_max_) {
       hardening_max_ = hardening;

@@ -32,7 +32,7 @@ std::vector<SeriesColumn> standard_series_columns() {
   };
 }
 
-std::vector<SeriesColumn> link_series_columns() {
+std::vector<SeriesColumn> link_series_columns(LinkSampleHook on_sample) {
   // Fractions of the initial concrete cohesive links (SPEC 3.1, 6); the
   // statistics are computed once per sample and shared by the columns.
   struct Cache {
@@ -41,11 +41,12 @@ std::vector<SeriesColumn> link_series_columns() {
     LinkStatistics stats;
   };
   auto cache = std::make_shared<Cache>();
-  auto stats = [cache](const Simulation& s) -> const LinkStatistics& {
+  auto stats = [cache, on_sample](const Simulation& s) -> const LinkStatistics& {
     if (cache->sim != &s || cache->step != s.step_count) {
       cache->sim = &s;
       cache->step = s.step_count;
       cache->stats = link_statistics(s);
+      if (on_sample) on_sample(s, cache->stats);
     }
     return cache->stats;
   };
@@ -79,13 +80,13 @@ LoopControl loop_control(const SimulationParams& p, double dt, std::int64_t step
   return c;
 }
 
-void add_standard_outputs(LoopControl& control, bool with_links) {
+void add_standard_outputs(LoopControl& control, bool with_links, LinkSampleHook on_sample) {
   bool has_time = false;
   for (const SeriesColumn& c : control.columns) has_time = has_time || c.header == "t_s";
   for (SeriesColumn& c : standard_series_columns())
     if (!(has_time && c.header == "t_s")) control.columns.push_back(std::move(c));
   if (!with_links) return;
-  for (SeriesColumn& c : link_series_columns()) control.columns.push_back(std::move(c));
+  for (SeriesColumn& c : link_series_columns(std::move(on_sample))) control.columns.push_back(std::move(c));
   control.particle_fields = [](const Simulation& s) { return std::vector<VtkField>{{"damage", 1, damage_per_de(s)}}; };
 }
 

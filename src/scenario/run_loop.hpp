@@ -25,7 +25,10 @@ struct SeriesColumn {
 // The columns every run has: time, step, energies and the balance error.
 std::vector<SeriesColumn> standard_series_columns();
 // Fractions of the initial concrete cohesive links per state (SPEC 3.1, 6).
-std::vector<SeriesColumn> link_series_columns();
+// The statistics are computed once per sample; `on_sample`, when given, receives them.
+struct LinkStatistics;
+using LinkSampleHook = std::function<void(const Simulation&, const LinkStatistics&)>;
+std::vector<SeriesColumn> link_series_columns(LinkSampleHook on_sample = {});
 
 struct LoopControl {
   std::int64_t steps = 0;           // total steps to run
@@ -57,7 +60,7 @@ LoopControl loop_control(const SimulationParams& p, double dt, std::int64_t step
 
 // Appends the energy columns (all but t_s), the link-state fractions and the DE
 // damage field of a run with cohesive links.
-void add_standard_outputs(LoopControl& control, bool with_links);
+void add_standard_outputs(LoopControl& control, bool with_links, LinkSampleHook on_sample = {});
 
 // Runs the loop, writing series.csv, vtk/ and the .pvd index into settings.out_dir.
 LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettings& settings);
