@@ -13,6 +13,47 @@
 namespace demcrete {
 namespace {
 
+// A DE whose z motion is prescribed (the clamped end layers of a uniaxial
+// specimen, ParticleStore::fixed = kAxialPrescribed), linked along z to a fixed
+// DE and given a lateral velocity: its z follows z0 - v t exactly while it moves
+// across under the link's shear force, and the energy balance closes with the
+// constraint's work (minus the power of the z force), undamped and damped (the
+// damping must leave the prescribed axis alone).
+TEST(Bonded, AxiallyPrescribedDEFollowsItsZAndMovesFreelyAcross) {
+  for (double alpha : {0.0, 0.4}) {
+    Simulation sim = test::empty_simulation();
+    sim.params.simulation.cohesive = true;
+    sim.params.simulation.damping = alpha;
+    const double r = 0.01, v = 1e-3, lateral = 2e-3;
+    sim.particles.add(Vec3(0, 0, 0), r, 2400, Material::Concrete, true);
+    sim.particles.add(Vec3(0, 0, 2 * r), r, 2400, Material::Concrete, false, Vec3(lateral, 0, -v));
+    sim.particles.fixed[1] = kAxialPrescribed;
+    sim.initialise();
+    ASSERT_EQ(sim.initial_link_count(), 1u);
+    double worst = 0, x_max = 0, vx_min = 1e300;
+    for (int s = 0; s < 1000; ++s) {
+      sim.step();
+      EXPECT_NEAR(sim.particles.position[1].z(), 2 * r - v * sim.time, 1e-12) << "step " << s;
+      EXPECT_EQ(sim.particles.velocity[1].z(), -v);
+      x_max = std::max(x_max, sim.particles.position[1].x());
+      vx_min = std::min(vx_min, sim.particles.velocity[1].x());
+      worst = std::max(worst, std::fabs(sim.energy_snapshot().balance_error()));
+    }
+    EXPECT_EQ(sim.particles.position[0], Vec3::Zero());
+    // Across, it moved and the shear force turned it (an oscillation or, damped, a stop).
+    EXPECT_GT(x_max, 0.1 * lateral * sim.dt);
+    EXPECT_LT(vx_min, 0.5 * lateral);
+    // The link is still elastic: its closure v t is below delta_1 = sigma_c1 S_int / K_n.
+    EXPECT_LT(v * sim.time, sim.params.concrete.sigma_c1_pa * kPi * r * r / (sim.params.concrete.young_pa * r));
+    EXPECT_LT(sim.interactions.normal_force[0], 0.0);
+    std::printf("[ measured ] alpha %.1f: largest |balance error| %.2e over %.3g s, x max %.3g m\n", alpha, worst,
+                sim.time, x_max);
+    // Undamped the ledger is exact to rounding; damped, its mid-step velocity
+    // estimate leaves ~1e-4 (the other damped tests allow 1e-2).
+    EXPECT_LT(worst, alpha == 0.0 ? 1e-6 : 1e-3);
+  }
+}
+
 // A rebar bar of 20 steel DEs (r = 5 mm, edge to edge) pulled at both ends at
 // constant speed, damped (quasi-static): every link carries the bar force, which
 // rises on K_n = E_s R_avg up to F_y = sigma_y pi r^2, then follows the small

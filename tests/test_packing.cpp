@@ -137,5 +137,34 @@ TEST(Packing, CylinderCutFromABox) {
   EXPECT_GT(p.solid_fraction, 0.55);
 }
 
+// Inside a smooth cylindrical wall: every DE within the wall (to the FIRE
+// tolerance, 1e-3 of its radius), a denser cylinder than the cut one, the DEs
+// against the wall forming a shell, and a key of its own.
+TEST(Packing, CylinderInsideAWall) {
+  PackingSpec spec;
+  spec.shape = PackingShape::Cylinder;
+  spec.size_m = Vec3(0.16, 0.16, 0.32);  // the calibration cylinder
+  spec.r_min_m = 0.00265;
+  spec.r_max_m = 0.0106;
+  const std::string cut_key = packing_key(spec);
+  const Packing cut = build_packing(spec);
+  spec.cylinder_wall = true;
+  EXPECT_NE(packing_key(spec), cut_key);
+  const Packing p = build_packing(spec);
+  int touching = 0;
+  for (std::size_t k = 0; k < p.centres.size(); ++k) {
+    const double out = std::hypot(p.centres[k].x(), p.centres[k].y()) + p.radii[k] - 0.08;
+    EXPECT_LE(out, 1e-3 * p.radii[k]) << "DE " << k << " crosses the wall";
+    touching += out > -1e-3 * p.radii[k];
+    EXPECT_GE(p.centres[k].z() - p.radii[k], -1e-3 * p.radii[k]);
+    EXPECT_LE(p.centres[k].z() + p.radii[k], 0.32 + 1e-3 * p.radii[k]);
+  }
+  EXPECT_GT(p.solid_fraction, 0.60);
+  EXPECT_GT(p.solid_fraction, cut.solid_fraction + 0.01);
+  // The wall is 0.16 pi x 0.32 m = 0.161 m^2 and a DE touching it covers at most
+  // pi r_max^2 = 3.5e-4 m^2 of it: a shell covering even a fifth of it is 92 DEs.
+  EXPECT_GT(touching, 92);
+}
+
 }  // namespace
 }  // namespace demcrete

@@ -3,7 +3,7 @@
 uniaxial and hydrostatic tests with demcrete and adjusting one parameter per target:
 
   Young's modulus E (30-35 GPa)     <- concrete.interaction_range (lambda: links per DE)
-  strength f_c (40 MPa)             <- concrete.moment_limit (eta)
+  strength f_c (40 MPa)             <- concrete.sigma_c1_pa (sigma_c1, through the tensile limit)
   Poisson's ratio (0.15-0.25)       <- concrete.ks_over_kn
   eps_v at 650 MPa (8-10 %)         <- concrete.eps_c2
 
@@ -22,7 +22,7 @@ DEMCRETE = os.environ.get("DEMCRETE", os.path.join(ROOT, "build", "app", "demcre
 # parameter, its range, the target quantity, the target value, default log slope d ln(q)/d ln(p)
 KNOBS = [
     ("concrete.interaction_range", (1.0, 2.5), "young_modulus_pa", 32.5e9, 1.6),
-    ("concrete.moment_limit", (0.0, 5.0), "peak_stress_pa", 40e6, 0.15),
+    ("concrete.sigma_c1_pa", (10e6, 200e6), "peak_stress_pa", 40e6, 0.1),
     ("concrete.ks_over_kn", (0.02, 1.0), "poisson_ratio", 0.20, -0.6),
     ("concrete.eps_c2", (0.002, 0.2), "volumetric_strain_650", 0.09, 0.4),
 ]
@@ -72,7 +72,7 @@ def main():
         sys.exit(2)
     os.makedirs(a.out, exist_ok=True)
     # Start from the current defaults (docs/calibration.md).
-    params = {"concrete.interaction_range": 1.65, "concrete.moment_limit": 1.0, "concrete.ks_over_kn": 0.09,
+    params = {"concrete.interaction_range": 1.5, "concrete.sigma_c1_pa": 50e6, "concrete.ks_over_kn": 0.2,
               "concrete.eps_c2": 0.02}
     fixed = {}  # other --set keys (specimen size, radii, ...), passed to every run unchanged
     for kv in a.set:

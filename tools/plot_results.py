@@ -220,7 +220,12 @@ def plot_link_states(series, summary, name, path):
 def plot_stress_strain(series, summary, name, path):
     strain, stress = need(series, "axial_strain", "axial_stress_pa")
     fig, ax = new_figure(f"{name}: uniaxial compression")
-    ax.plot(strain * 100, stress * 1e-6, color="tab:blue", lw=1.6, label="axial stress")
+    gauge = series.get("gauge_strain")
+    ax.plot(strain * 100, stress * 1e-6, color="tab:blue", lw=1.6,
+            label="axial stress, strain from the platen gap" if gauge is not None else "axial stress")
+    if gauge is not None:
+        ax.plot(gauge * 100, stress * 1e-6, color="tab:cyan", lw=1.2,
+                label="strain on the middle half (gauge)")
     i_peak = int(np.argmax(stress))
     peak = number(summary, "peak_stress_pa")
     at_peak = number(summary, "strain_at_peak")
@@ -237,9 +242,10 @@ def plot_stress_strain(series, summary, name, path):
         if len(rising) and strain[rising[0]] > 0:
             young = float(stress[rising[0]] / strain[rising[0]])
     if young is not None and young > 0 and peak > 0:
+        # With a gauge column, the summary's modulus is the middle half's.
         e40 = 0.4 * peak / young
         nu = number(summary, "poisson_ratio")
-        label = f"secant 0-40 % of peak: E = {young * 1e-9:.3g} GPa"
+        label = f"secant 0-40 % of peak{' (gauge)' if gauge is not None else ''}: E = {young * 1e-9:.3g} GPa"
         if nu is not None:
             label += f", ν = {nu:.3g}"
         ax.plot([0, e40 * 100], [0, 0.4 * peak * 1e-6], color="tab:green", lw=2.2, ls="--", label=label)

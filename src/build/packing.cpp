@@ -113,10 +113,14 @@ Packing build_packing(const PackingSpec& spec) {
   std::mt19937_64 rng(spec.seed);
   // A cylinder is cut from a box packing of its bounding box: no wall layering on
   // its lateral surface.
+  // With cylinder_wall, it is packed inside a smooth cylindrical wall instead.
   const Vec3 box = spec.shape == PackingShape::Cylinder ? Vec3(spec.size_m.x(), spec.size_m.x(), spec.size_m.z()) : spec.size_m;
+  const bool round_wall = spec.shape == PackingShape::Cylinder && spec.cylinder_wall;
+  const double wall_radius = 0.5 * spec.size_m.x();
   double obstacle_volume = 0.0;
   for (double r : spec.obstacle_radii) obstacle_volume += sphere_volume(r);
-  const double box_volume = box.x() * box.y() * box.z() - obstacle_volume;
+  const double box_volume =
+      (round_wall ? kPi * wall_radius * wall_radius * box.z() : box.x() * box.y() * box.z()) - obstacle_volume;
   if (spec.obstacle_centres.size() != spec.obstacle_radii.size()) throw std::invalid_argument("packing: obstacle sizes");
 
   // Radii until the target solid volume is reached, sorted largest first.
@@ -148,6 +152,7 @@ Packing build_packing(const PackingSpec& spec) {
     for (int attempt = 0; attempt < 200; ++attempt) {
       x[p] = Vec3(radii[p] + (box.x() - 2 * radii[p]) * u01(rng), radii[p] + (box.y() - 2 * radii[p]) * u01(rng),
                   radii[p] + (box.z() - 2 * radii[p]) * u01(rng));
+      if (round_wall && std::hypot(x[p].x() - wall_radius, x[p].y() - wall_radius) > wall_radius - radii[p]) continue;
       if (!obstacles.overlaps(x[p], radii[p])) break;
     }
   std::vector<CandidatePair> pairs;
@@ -208,6 +213,15 @@ Packing build_packing(const PackingSpec& spec) {
         if (low > 0.0) f[p][d] += low, worst = std::max(worst, low / radii[p]);
         if (high > 0.0) f[p][d] -= high, worst = std::max(worst, high / radii[p]);
         if (caged) largest[p] = std::max({largest[p], low / radii[p], high / radii[p]});
+      }
+    if (round_wall)
+      for (std::size_t p = 0; p < n; ++p) {
+        const double ax = x[p].x() - wall_radius, ay = x[p].y() - wall_radius, rho = std::hypot(ax, ay);
+        const double out = rho + radii[p] - wall_radius;
+        if (out <= 0.0 || rho <= 0.0) continue;
+        f[p].x() -= out * ax / rho;
+        f[p].y() -= out * ay / rho;
+        worst = std::max(worst, out / radii[p]);
       }
   };
   // FIRE with unit masses and unit stiffness (lengths in m, "time" in steps).
@@ -318,6 +332,7 @@ std::string packing_key(const PackingSpec& spec) {
                                  static_cast<int>(spec.shape), spec.size_m.x(), spec.size_m.y(), spec.size_m.z(),
                                  spec.r_min_m, spec.r_max_m, spec.seed, spec.target_fraction);
   for (const auto& [r, f] : spec.distribution) text += fmt::format(";{:.17g}:{:.17g}", r, f);
+  if (spec.shape == PackingShape::Cylinder && spec.cylinder_wall) text += ";cylinder-wall";
   for (std::size_t k = 0; k < spec.obstacle_centres.size(); ++k) {
     const Vec3& c = spec.obstacle_centres[k];
     text += fmt::format(";o{:.17g},{:.17g},{:.17g},{:.17g}", c.x(), c.y(), c.z(), spec.obstacle_radii[k]);

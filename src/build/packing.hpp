@@ -24,6 +24,9 @@ struct PackingSpec {
   std::vector<std::pair<double, double>> distribution;
   std::uint64_t seed = 1;
   double target_fraction = 0.62;       // solid fraction aimed at (lowered slightly when it jams)
+  // Cylinder only: packed inside a smooth cylindrical wall (true) instead of cut
+  // from a box packing of its bounding box (false). Part of the cache key when true.
+  bool cylinder_wall = false;
   // Fixed spheres the DEs pack around (the rebar of a slab): they do not move,
   // the DEs may not overlap them, and the target fraction applies to the
   // container volume they leave. Part of the cache key.

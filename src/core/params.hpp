@@ -17,19 +17,19 @@ struct ConcreteParams {            // [concrete]
   ConcreteLaw law = ConcreteLaw::Hardening;
   double density_kg_m3 = 2400.0;
   double young_pa = 30e9;          // local E: K_n = E * R_avg
-  double ks_over_kn = 0.09;        // calibrated: Poisson's ratio (docs/calibration.md)
+  double ks_over_kn = 0.2;         // calibrated: f_c / E and Poisson's ratio (docs/calibration.md)
   double cohesion_pa = 4e6;        // C
   double friction_deg = 30.0;      // phi
   double softening = 5.0;          // zeta
   double tension_ratio = 0.1;      // gamma_t
   double zeta1 = 10.0;
   double zeta2 = 0.4;
-  double sigma_c1_pa = 30e6;       // calibrated: start of compaction in the hydrostatic test
+  double sigma_c1_pa = 50e6;       // calibrated: start of compaction, and f_c through the tensile limit
   double eps_c2 = 0.02;            // calibrated: 650 MPa at eps_v 8-10 %
   double unload_ratio = 2.0;       // kappa_u: not calibrated (no unloading data), docs/calibration.md
   double rolling_stiffness = 2.0;  // beta_r, calibrated with eta: f_c
   double moment_limit = 1.0;       // eta, calibrated with beta_r: f_c
-  double interaction_range = 1.65; // lambda, calibrated: Young's modulus (15.8 links per DE)
+  double interaction_range = 1.5;  // lambda, calibrated: Young's modulus (12.4 links per DE)
   bool shear_breaks_link = true;
 };
 
@@ -42,6 +42,9 @@ struct SteelParams {               // [steel]
 };
 
 enum class NoseShape : std::uint8_t { Flat, Hemispherical, Ogive };
+// Uniaxial specimen ends: end layers of DEs clamped axially to the platens, or
+// rigid wall platens touching the end DEs through contacts.
+enum class SpecimenEnds : std::uint8_t { Clamped, Walls };
 
 struct MissileParams {             // [missile]
   double mass_kg = 34.5;
@@ -78,6 +81,7 @@ struct PackingParams {             // [packing]
   double r_min_m = 0.005;
   double r_max_m = 0.02;
   double solid_fraction = 0.62;    // aimed at; lowered slightly by the builder where it jams
+  bool cylinder_wall = false;      // cylinders: packed inside a smooth wall, not cut from a box packing
 };
 
 // A rigid plane with prescribed velocity (SPEC 1, 3.7).
@@ -119,7 +123,8 @@ struct SpecimenParams {            // [specimen]
   double height_m = 0.32;
   double edge_m = 0.1;             // hydrostatic cube
   double strain_rate_s = 0.5;      // 1/s: uniaxial axial strain rate; hydrostatic strain rate per axis
-  double platen_friction_deg = 0.0;
+  double platen_friction_deg = 0.0;  // wall platens only
+  SpecimenEnds ends = SpecimenEnds::Clamped;  // uniaxial: docs/model.md, Specimens
   double stop_stress_ratio = 0.3;  // uniaxial: stop once past the peak and below this fraction of it
   double max_strain = 0.01;        // uniaxial: axial strain limit; hydrostatic: per-axis strain limit
                                    // (loading stops at a volumetric strain of 3 x max_strain)

@@ -7,6 +7,11 @@
 
 namespace demcrete {
 
+// ParticleStore::fixed value of a DE whose z motion is prescribed (it keeps its
+// z velocity) while x, y and the rotations follow the forces: the clamped end
+// layers of a specimen on frictionless platens.
+inline constexpr std::uint8_t kAxialPrescribed = 2;
+
 enum class Material : std::uint8_t { Concrete = 0, Steel = 1 };
 
 const char* material_name(Material m);
@@ -21,7 +26,7 @@ struct ParticleStore {
   std::vector<double> mass;            // kg
   std::vector<double> inertia;         // kg m^2 (2/5 m R^2)
   std::vector<Material> material;
-  std::vector<std::uint8_t> fixed;     // 1: all DOFs prescribed, keeps its velocity
+  std::vector<std::uint8_t> fixed;     // 1: all DOFs prescribed, keeps its velocity; kAxialPrescribed: only z
 
   std::size_t size() const { return position.size(); }
   void reserve(std::size_t n);

@@ -727,7 +727,7 @@ void Simulation::integrate() {
   auto& acc = part.acc;
   for (std::size_t p = begin; p < end; ++p) {
     const double m = P.mass[p], inertia = P.inertia[p];
-    if (P.fixed[p]) {
+    if (P.fixed[p] == 1) {
       // Prescribed motion: the work the boundary does on the system is minus the
       // power of the forces the system exerts on it.
       acc[3] -= (P.force[p].dot(P.velocity[p]) + P.torque[p].dot(P.angular_velocity[p])) * step;
@@ -747,7 +747,14 @@ void Simulation::integrate() {
           damping_torque[a] = -alpha * std::fabs(P.torque[p][a]) * (w_est > 0.0 ? 1.0 : w_est < 0.0 ? -1.0 : 0.0);
         }
       }
-      const Vec3 v_new = v_old + (force + damping_force) * (step / m);
+      Vec3 v_new = v_old + (force + damping_force) * (step / m);
+      if (P.fixed[p] == kAxialPrescribed) {
+        // z prescribed: the constraint cancels the z force; its work on the
+        // system is minus the power of that force.
+        acc[3] -= force.z() * v_old.z() * step;
+        damping_force.z() = 0.0;
+        v_new.z() = v_old.z();
+      }
       const Vec3 w_new = w_old + (P.torque[p] + damping_torque) * (step / inertia);
       const Vec3 v_mid = 0.5 * (v_old + v_new), w_mid = 0.5 * (w_old + w_new);
       // Leapfrog: (1/2) m v(t - dt/2) . v(t + dt/2) is the kinetic energy at t

@@ -363,6 +363,7 @@ const std::vector<Rule<Params>>& param_rules() {
     r.push_back(real("packing.r_min_m", field(&P::packing, &PackingParams::r_min_m), positive()));
     r.push_back(real("packing.r_max_m", field(&P::packing, &PackingParams::r_max_m), positive()));
     r.push_back(real("packing.solid_fraction", field(&P::packing, &PackingParams::solid_fraction), open_closed(0.0, 0.74)));
+    r.push_back(boolean("packing.cylinder_wall", field(&P::packing, &PackingParams::cylinder_wall)));
 
     r.push_back(text("particles.file", field(&P::particles, &ParticlesParams::file), Emptiness::Allowed,
                      "CSV path x,y,z,radius,vx,vy,vz,material,fixed, relative to the scenario"));
@@ -378,6 +379,8 @@ const std::vector<Rule<Params>>& param_rules() {
     r.push_back(real("specimen.edge_m", field(&P::specimen, &Spe::edge_m), positive()));
     r.push_back(real("specimen.strain_rate_s", field(&P::specimen, &Spe::strain_rate_s), positive()));
     r.push_back(real("specimen.platen_friction_deg", field(&P::specimen, &Spe::platen_friction_deg), angle_deg()));
+    r.push_back(choice("specimen.ends", field(&P::specimen, &Spe::ends),
+                       {{"clamped", SpecimenEnds::Clamped}, {"walls", SpecimenEnds::Walls}}));
     r.push_back(real("specimen.stop_stress_ratio", field(&P::specimen, &Spe::stop_stress_ratio), closed_open(0.0, 1.0)));
     r.push_back(real("specimen.max_strain", field(&P::specimen, &Spe::max_strain), positive()));
     r.push_back(real("specimen.max_mean_stress_pa", field(&P::specimen, &Spe::max_mean_stress_pa), positive()));

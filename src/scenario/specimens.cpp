@@ -44,6 +44,7 @@ Packing specimen_packing(const Params& p, PackingShape shape, const Vec3& size) 
   spec.r_max_m = p.packing.r_max_m;
   spec.seed = static_cast<std::uint64_t>(p.simulation.seed);
   spec.target_fraction = p.packing.solid_fraction;
+  spec.cylinder_wall = p.packing.cylinder_wall;
   return cached_packing(spec, default_packing_cache());
 }
 
@@ -91,8 +92,38 @@ class UniaxialRun : public PreparedRun {
     }
     height0_ = z_high - z_low;
     area_ = 0.25 * kPi * sp.diameter_m * sp.diameter_m;
-    sim_.walls.push_back(platen(z_low, Vec3::UnitZ(), Vec3::Zero(), sp.platen_friction_deg));
-    sim_.walls.push_back(platen(z_high, -Vec3::UnitZ(), Vec3(0, 0, -sp.strain_rate_s * height0_), sp.platen_friction_deg));
+    const double platen_speed = sp.strain_rate_s * height0_;
+    if (sp.ends == SpecimenEnds::Walls) {
+      sim_.walls.push_back(platen(z_low, Vec3::UnitZ(), Vec3::Zero(), sp.platen_friction_deg));
+      sim_.walls.push_back(platen(z_high, -Vec3::UnitZ(), Vec3(0, 0, -platen_speed), sp.platen_friction_deg));
+    } else {
+      // Clamped ends: the DEs whose centres lie within 2 R_max of an end face move
+      // with their platen along the axis and freely across it (frictionless
+      // platens bonded to the specimen). 2 R_max is the reach of the links
+      // (2 lambda R_max, lambda ~ 1.5) to within a DE size, so every DE that
+      // deforms keeps all its neighbours.
+      const double layer = 2.0 * sim_.params.packing.r_max_m;
+      for (std::size_t k = 0; k < packing_.centres.size(); ++k) {
+        const double z = packing_.centres[k].z();
+        const int end = z < z_low + layer ? 0 : z > z_high - layer ? 1 : -1;
+        if (end < 0) continue;
+        clamped_[end].push_back(static_cast<Index>(k));
+        sim_.particles.fixed[k] = kAxialPrescribed;
+        if (end == 1) sim_.particles.velocity[k] = Vec3(0, 0, -platen_speed);
+      }
+      clamp_length0_ = mean_z(clamped_[1]) - mean_z(clamped_[0]);
+    }
+    // Extensometer: the axial strain of the middle half, from the mean axial
+    // position of the DEs of two slices (2 R_max thick) across the whole section,
+    // centred a quarter of the height from each end. It leaves out the platen
+    // contacts and the end layers, as a compressometer on a test cylinder does.
+    const double slice_half = sim_.params.packing.r_max_m;
+    for (int end = 0; end < 2; ++end) {
+      const double zc = z_low + (end == 0 ? 0.25 : 0.75) * height0_;
+      for (std::size_t k = 0; k < packing_.centres.size(); ++k)
+        if (std::abs(packing_.centres[k].z() - zc) <= slice_half) gauge_[end].push_back(static_cast<Index>(k));
+    }
+    gauge_length0_ = mean_z(gauge_[1]) - mean_z(gauge_[0]);
     // Lateral strain from the DEs on the lateral surface of the middle half.
     const double outer = 0.5 * sp.diameter_m - 2.0 * sim_.params.packing.r_max_m;
     for (std::size_t k = 0; k < packing_.centres.size(); ++k) {
@@ -105,8 +136,29 @@ class UniaxialRun : public PreparedRun {
     }
   }
 
-  double axial_strain() const { return (height0_ - (sim_.walls[1].point.z() - sim_.walls[0].point.z())) / height0_; }
-  double axial_stress() const { return 0.5 * (sim_.walls[1].force.z() - sim_.walls[0].force.z()) / area_; }
+  bool clamped() const { return sim_.walls.empty(); }
+  // Platen displacement over the initial height (positive in compression).
+  double axial_strain() const {
+    if (clamped()) return (clamp_length0_ - (mean_z(clamped_[1]) - mean_z(clamped_[0]))) / height0_;
+    return (height0_ - (sim_.walls[1].point.z() - sim_.walls[0].point.z())) / height0_;
+  }
+  // Axial force the specimen exerts on a platen (> 0 in compression): on a wall,
+  // its contact force; on a clamped layer, the axial force of the rest of the
+  // specimen on it (the links inside the layer cancel in the sum).
+  double platen_force(int end) const {
+    if (!clamped()) return end == 1 ? sim_.walls[1].force.z() : -sim_.walls[0].force.z();
+    double sum = 0.0;
+    for (Index k : clamped_[end]) sum += sim_.particles.force[k].z();
+    return end == 1 ? sum : -sum;
+  }
+  double mean_z(const std::vector<Index>& set) const {
+    double sum = 0.0;
+    for (Index k : set) sum += sim_.particles.position[k].z();
+    return set.empty() ? 0.0 : sum / static_cast<double>(set.size());
+  }
+  // Shortening of the middle half over its initial length (positive in compression).
+  double gauge_strain() const { return (gauge_length0_ - (mean_z(gauge_[1]) - mean_z(gauge_[0]))) / gauge_length0_; }
+  double axial_stress() const { return 0.5 * (platen_force(1) + platen_force(0)) / area_; }
   double lateral_strain() const {
     double sum = 0.0;
     for (std::size_t k = 0; k < surface_.size(); ++k) {
@@ -126,6 +178,7 @@ class UniaxialRun : public PreparedRun {
         {"t_s", [](const Simulation& s) { return s.time; }},
         {"axial_strain", [this](const Simulation&) { return axial_strain(); }},
         {"axial_stress_pa", [this](const Simulation&) { return axial_stress(); }},
+        {"gauge_strain", [this](const Simulation&) { return gauge_strain(); }},
         {"lateral_strain", [this](const Simulation&) { return lateral_strain(); }},
         {"volumetric_strain", [this](const Simulation&) { return axial_strain() - 2.0 * lateral_strain(); }},
     };
@@ -135,6 +188,7 @@ class UniaxialRun : public PreparedRun {
       strain_.push_back(strain);
       stress_.push_back(stress);
       lateral_.push_back(lateral_strain());
+      gauge_strain_.push_back(gauge_strain());
       if (stress > peak_) {
         peak_ = stress;
         strain_at_peak_ = strain;
@@ -160,23 +214,33 @@ class UniaxialRun : public PreparedRun {
       if (stress_[k] >= 0.5 * peak_ && elastic_[k] > 0.0) kinetic_ratio_ = std::max(kinetic_ratio_, kinetic_[k] / elastic_[k]);
     double strain_40 = 0.0;
     const double young = secant_at_fraction(strain_, stress_, 0.4 * peak_, &strain_40);
+    // The modulus and Poisson's ratio from the extensometer (the middle half,
+    // where the lateral strain is measured too); the platen-gap modulus beside it.
+    double gauge_40 = 0.0;
+    const double young_gauge = secant_at_fraction(gauge_strain_, stress_, 0.4 * peak_, &gauge_40);
     double lateral_40 = 0.0;
-    for (std::size_t k = 1; k < strain_.size(); ++k)
-      if (strain_[k] >= strain_40) {
+    for (std::size_t k = 1; k < gauge_strain_.size(); ++k)
+      if (gauge_strain_[k] >= gauge_40) {
         lateral_40 = lateral_[k];
         break;
       }
     j["peak_stress_pa"] = peak_;
-    j["young_modulus_pa"] = young;
-    j["poisson_ratio"] = strain_40 > 0 ? lateral_40 / strain_40 : 0.0;
+    j["young_modulus_pa"] = young_gauge;
+    j["young_modulus_platens_pa"] = young;
+    j["gauge_length_m"] = gauge_length0_;
+    j["poisson_ratio"] = gauge_40 > 0 ? lateral_40 / gauge_40 : 0.0;
     j["strain_at_peak"] = strain_at_peak_;
     j["kinetic_to_elastic_energy_max"] = kinetic_ratio_;
-    j["specimen"] = {{"diameter_m", sp.diameter_m}, {"height_m", height0_}, {"strain_rate_s", sp.strain_rate_s}};
+    j["specimen"] = {{"diameter_m", sp.diameter_m},
+                     {"height_m", height0_},
+                     {"strain_rate_s", sp.strain_rate_s},
+                     {"ends", clamped() ? "clamped" : "walls"},
+                     {"clamped_des", clamped_[0].size() + clamped_[1].size()}};
     j["packing"] = packing_report(packing_, sim_.params.packing);
     if (!settings.quiet) {
       std::fputs(performance_report(sim_, loop).c_str(), stdout);
-      std::printf("uniaxial: f_c %.2f MPa at strain %.3f %%, E %.2f GPa, nu %.3f, max kinetic/elastic %.3g\n", peak_ / 1e6,
-                  100 * strain_at_peak_, young / 1e9, j["poisson_ratio"].get<double>(), kinetic_ratio_);
+      std::printf("uniaxial: f_c %.2f MPa at strain %.3f %%, E %.2f GPa (middle half; %.2f GPa from the platens), nu %.3f, max kinetic/elastic %.3g\n",
+                  peak_ / 1e6, 100 * strain_at_peak_, young_gauge / 1e9, young / 1e9, j["poisson_ratio"].get<double>(), kinetic_ratio_);
     }
     return j;
   }
@@ -187,7 +251,10 @@ class UniaxialRun : public PreparedRun {
   double height0_ = 0, area_ = 0;
   std::vector<Index> surface_;
   std::vector<double> surface_rho0_;
-  std::vector<double> strain_, stress_, lateral_, kinetic_, elastic_;
+  std::vector<Index> gauge_[2], clamped_[2];
+  double clamp_length0_ = 0;
+  double gauge_length0_ = 0;
+  std::vector<double> strain_, stress_, lateral_, gauge_strain_, kinetic_, elastic_;
   double peak_ = 0, strain_at_peak_ = 0, kinetic_ratio_ = 0;
 };
 

@@ -1,8 +1,8 @@
 # Fast versions of the calibration tests (issue 4) with the calibrated defaults: the
 # calibration cylinder loaded 4 times faster, whose peak and modulus land in a band
-# around the calibrated values of docs/calibration.md (f_c 38.5 MPa, E 32.8 GPa; a
-# 8 x 16 cm cylinder of the same DEs is far softer, 7.5 GPa: most of its DEs lie on
-# the surface); and a coarse hydrostatic cube whose curve passes its three stages in order.
+# around the calibrated values of docs/calibration.md (f_c 40.0 MPa, E 35.0 GPa on
+# the middle half, nu 0.197); and a coarse hydrostatic cube whose curve passes its
+# three stages in order.
 source "$(dirname "$0")/common.sh"
 export DEMCRETE_CACHE="$WORK/cache"
 "$DEMCRETE" run "$SRC/examples/uniaxial.toml" --out "$WORK/uni" --quiet --set simulation.vtk_every=-1 \
@@ -22,8 +22,13 @@ def check(ok, what):
 check("past the peak" in uni.get("stop_reason", ""), f"uniaxial ran past its peak: {uni.get('stop_reason')}")
 check(33e6 <= uni["peak_stress_pa"] <= 45e6, f"f_c {uni['peak_stress_pa']/1e6:.1f} MPa in [33, 45]")
 check(28e9 <= uni["young_modulus_pa"] <= 38e9, f"E {uni['young_modulus_pa']/1e9:.1f} GPa in [28, 38]")
-check(0.10 <= uni["poisson_ratio"] <= 0.22, f"nu {uni['poisson_ratio']:.3f} in [0.10, 0.22]")
+check(0.15 <= uni["poisson_ratio"] <= 0.25, f"nu {uni['poisson_ratio']:.3f} in [0.15, 0.25]")
 check(0 < uni["strain_at_peak"] < 0.01, "strain at peak")
+check(0.45 * uni["specimen"]["height_m"] < uni["gauge_length_m"] < 0.55 * uni["specimen"]["height_m"], "gauge: the middle half")
+# Clamped ends: the DEs within 2 R_max of either end face, a share of the DEs close
+# to the share of the height they take (2 x 2 x 10.6 mm of 320 mm: 13 %).
+share = uni["specimen"]["clamped_des"] / uni["packing"]["n_des"]
+check(uni["specimen"]["ends"] == "clamped" and 0.09 < share < 0.17, f"clamped share {share:.3f}")
 check(abs(uni["energy_balance_error_max_abs"]) < 0.02, f"uniaxial energy balance {uni['energy_balance_error_max_abs']:.3g}")
 k = hyd["tangent_bulk_modulus_by_tenth_pa"]
 soft = min(range(len(k)), key=lambda i: k[i])
