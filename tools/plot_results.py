@@ -222,7 +222,7 @@ def plot_stress_strain(series, summary, name, path):
     fig, ax = new_figure(f"{name}: uniaxial compression")
     gauge = series.get("gauge_strain")
     ax.plot(strain * 100, stress * 1e-6, color="tab:blue", lw=1.6,
-            label="axial stress, strain from the platen gap" if gauge is not None else "axial stress")
+            label="axial stress, strain from the platens" if gauge is not None else "axial stress")
     if gauge is not None:
         ax.plot(gauge * 100, stress * 1e-6, color="tab:cyan", lw=1.2,
                 label="strain on the middle half (gauge)")
