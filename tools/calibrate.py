@@ -72,7 +72,7 @@ def main():
         sys.exit(2)
     os.makedirs(a.out, exist_ok=True)
     # Start from the current defaults (docs/calibration.md).
-    params = {"concrete.interaction_range": 1.5, "concrete.sigma_c1_pa": 50e6, "concrete.ks_over_kn": 0.2,
+    params = {"concrete.interaction_range": 1.45, "concrete.sigma_c1_pa": 50e6, "concrete.ks_over_kn": 0.2,
               "concrete.eps_c2": 0.02}
     fixed = {}  # other --set keys (specimen size, radii, ...), passed to every run unchanged
     for kv in a.set:

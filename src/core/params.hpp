@@ -29,7 +29,7 @@ struct ConcreteParams {            // [concrete]
   double unload_ratio = 2.0;       // kappa_u: not calibrated (no unloading data), docs/calibration.md
   double rolling_stiffness = 2.0;  // beta_r, calibrated with eta: f_c
   double moment_limit = 1.0;       // eta, calibrated with beta_r: f_c
-  double interaction_range = 1.5;  // lambda, calibrated: Young's modulus (12.4 links per DE)
+  double interaction_range = 1.45; // lambda, calibrated: Young's modulus (11.7 links per DE in the specimen)
   bool shear_breaks_link = true;
 };
 
@@ -81,7 +81,7 @@ struct PackingParams {             // [packing]
   double r_min_m = 0.005;
   double r_max_m = 0.02;
   double solid_fraction = 0.62;    // aimed at; lowered slightly by the builder where it jams
-  bool cylinder_wall = false;      // cylinders: packed inside a smooth wall, not cut from a box packing
+  bool cylinder_wall = true;       // cylinders: packed inside a smooth wall (false: cut from a box packing)
 };
 
 // A rigid plane with prescribed velocity (SPEC 1, 3.7).

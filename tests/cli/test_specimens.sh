@@ -1,7 +1,7 @@
 # Fast versions of the calibration tests (issue 4) with the calibrated defaults: the
 # calibration cylinder loaded 4 times faster, whose peak and modulus land in a band
-# around the calibrated values of docs/calibration.md (f_c 40.0 MPa, E 35.0 GPa on
-# the middle half, nu 0.197); and a coarse hydrostatic cube whose curve passes its
+# around the calibrated values of docs/calibration.md (f_c 39.6 MPa, E 33.5 GPa on
+# the middle half, nu 0.195); and a coarse hydrostatic cube whose curve passes its
 # three stages in order.
 source "$(dirname "$0")/common.sh"
 export DEMCRETE_CACHE="$WORK/cache"
