@@ -85,6 +85,38 @@ TEST(RigidBody, DeHitsMissileNoseHeadOn) {
   EXPECT_NEAR(sim.bodies[0].angular_velocity.norm(), 0.0, 1e-12);
 }
 
+// A missile flies at a DE at rest from 40 skins away: only the missile's contact
+// list is rebuilt on the way (the DE pair list of the first build is kept), and the
+// DE feels it first when the missile has crossed the gap, at t = gap / v0.
+TEST(RigidBody, MovingMissileRebuildsItsOwnContactsOnly) {
+  Simulation sim = test::empty_simulation(1e8);
+  sim.params.simulation.dt_safety = 0.05;
+  RigidBody b = flat_missile(0.05, 0.05);
+  b.tan_friction = 0.0;
+  const double r = 0.01, v0 = 20.0, skin = 1e-4, gap = 40 * skin;
+  sim.params.simulation.skin_m = skin;
+  sim.particles.add(Vec3(0, 0, b.nose_base_z + r + gap), r, 2400, Material::Concrete, false);
+  sim.particles.add(Vec3(0.1, 0, b.nose_base_z + r + gap), r, 2400, Material::Concrete, false);  // far from it
+  b.velocity = Vec3(0, 0, v0);
+  sim.bodies.push_back(b);
+  sim.initialise();
+  ASSERT_EQ(sim.rebuild_count, 1);
+  double first_touch = -1;
+  while (first_touch < 0 && sim.time < 2.0 * gap / v0) {
+    sim.step();
+    if (sim.particles.velocity[0].z() != 0.0) first_touch = sim.time;
+  }
+  ASSERT_GT(first_touch, 0);
+  // Step n computes the forces at t = n dt, the first with the nose past the gap
+  // (n dt > gap / v0), and ends at (n + 1) dt: gap / v0 + dt < first_touch <= gap / v0 + 2 dt.
+  EXPECT_GT(first_touch, gap / v0 + sim.dt);
+  EXPECT_LE(first_touch, gap / v0 + 2.0 * sim.dt * (1.0 + 1e-9));
+  EXPECT_EQ(sim.rebuild_count, 1);
+  // The missile moved 40 skins: at least 20 rebuilds of its list (skin / (v0 dt) steps each, less the DEs' bound).
+  EXPECT_GE(sim.body_rebuild_count, 20);
+  EXPECT_EQ(sim.particles.velocity[1].norm(), 0.0);
+}
+
 // A wall moving at constant speed pushes a DE: the boundary work equals the
 // kinetic energy the DE ends up with (plus what the contact still stores).
 TEST(Walls, MovingWallWorkBalancesKineticEnergy) {

@@ -48,7 +48,8 @@ void Simulation::initialise() {
 
   double r_min = 1e300;
   for (double r : particles.radius) r_min = std::min(r_min, r);
-  skin_ = params.simulation.skin_m > 0.0 ? params.simulation.skin_m : 0.1 * (n > 0 ? r_min : 1.0);
+  // Default skin 0.3 R_min: measured on the reference impact (docs/model.md).
+  skin_ = params.simulation.skin_m > 0.0 ? params.simulation.skin_m : 0.3 * (n > 0 ? r_min : 1.0);
   rebuild_neighbours();
   dt_critical = estimate_critical_dt();
   dt = params.simulation.dt_safety * dt_critical;
@@ -117,17 +118,30 @@ void Simulation::create_cohesive_links() {
 }
 
 bool Simulation::needs_rebuild() const {
-  if (rebuild_requested_) return true;
   // Two DEs approach each other by at most twice the largest displacement.
-  if (2.0 * max_displacement_ > skin_) return true;
+  return rebuild_requested_ || 2.0 * max_displacement_ > skin_;
+}
+
+bool Simulation::needs_body_rebuild() const {
+  // A wall or body moving needs only its own contact list rebuilt (an impact's
+  // missile moves its skin in a few steps; the DE pairs keep theirs much longer).
   for (std::size_t w = 0; w < walls.size(); ++w)
-    if ((walls[w].point - wall_point_at_build_[w]).norm() + max_displacement_ > skin_) return true;
+    if ((walls[w].point - wall_point_at_build_[w]).norm() + max_displacement_bodies_ > skin_) return true;
   for (std::size_t b = 0; b < bodies.size(); ++b) {
     const double moved = (bodies[b].position - body_position_at_build_[b]).norm() +
                          body_rotation_since_build_[b] * bodies[b].extent();
-    if (moved + max_displacement_ > skin_) return true;
+    if (moved + max_displacement_bodies_ > skin_) return true;
   }
   return false;
+}
+
+void Simulation::mark_body_build() {
+  body_position_at_build_.resize(bodies.size());
+  body_rotation_since_build_.assign(bodies.size(), 0.0);
+  for (std::size_t b = 0; b < bodies.size(); ++b) body_position_at_build_[b] = bodies[b].position;
+  wall_point_at_build_.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) wall_point_at_build_[w] = walls[w].point;
+  max_displacement_bodies_ = 0.0;
 }
 
 void Simulation::rebuild_neighbours() {
@@ -215,11 +229,7 @@ void Simulation::rebuild_neighbours() {
   // The candidate buffer is not kept between builds (8 bytes per pair: it
   // would add about 70 bytes per DE to the resident memory for nothing).
   std::vector<CandidatePair>().swap(pair_buffer_);
-  body_position_at_build_.resize(bodies.size());
-  body_rotation_since_build_.assign(bodies.size(), 0.0);
-  for (std::size_t b = 0; b < bodies.size(); ++b) body_position_at_build_[b] = bodies[b].position;
-  wall_point_at_build_.resize(walls.size());
-  for (std::size_t w = 0; w < walls.size(); ++w) wall_point_at_build_[w] = walls[w].point;
+  mark_body_build();
   max_displacement_ = 0.0;
 }
 
@@ -253,7 +263,14 @@ void Simulation::rebuild_body_contacts() {
 
 void Simulation::step() {
   assert(initialised_);
-  if (needs_rebuild()) rebuild_neighbours();
+  if (needs_rebuild()) {
+    rebuild_neighbours();
+  } else if (needs_body_rebuild()) {
+    ScopedPhase timer(timers, Phase::Neighbour);
+    ++body_rebuild_count;
+    rebuild_body_contacts();
+    mark_body_build();
+  }
   {
     ScopedPhase timer(timers, Phase::Forces);
     compute_interaction_forces();
@@ -785,6 +802,7 @@ void Simulation::integrate() {
   // forces do not depend on when it is rebuilt (a pair leaves or joins the list
   // only while it is apart, without force or history).
   max_displacement_ += std::sqrt(max_speed2) * step;
+  max_displacement_bodies_ += std::sqrt(max_speed2) * step;
 
   for (Wall& w : walls) {
     // w.force is what the DEs exert on the wall: the wall does minus its power.

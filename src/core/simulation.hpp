@@ -48,7 +48,8 @@ class Simulation {
   double dt_critical = 0.0;  // s, stability estimate (SPEC 2)
   double time = 0.0;         // s
   std::int64_t step_count = 0;
-  std::int64_t rebuild_count = 0;
+  std::int64_t rebuild_count = 0;       // neighbour lists rebuilt (DE pairs, walls and bodies)
+  std::int64_t body_rebuild_count = 0;  // wall and body contact lists rebuilt alone (a wall or body moved)
   EnergyLedger energy;  // cumulative, through the end of the last step (energy_snapshot() centres it at t)
   PhaseTimers timers;
 
@@ -82,6 +83,8 @@ class Simulation {
   void rebuild_neighbours();
   void rebuild_body_contacts();
   bool needs_rebuild() const;
+  bool needs_body_rebuild() const;
+  void mark_body_build();
   void compute_interaction_forces();
   void compute_body_contact_forces();
   void gather_forces();
@@ -100,6 +103,7 @@ class Simulation {
   std::vector<double> body_rotation_since_build_;  // rad, bound on the rotation angle
   std::vector<Vec3> wall_point_at_build_;
   double max_displacement_ = 0.0;  // m, bound on the largest DE displacement since the last build
+  double max_displacement_bodies_ = 0.0;  // m, the same since the last build of the wall and body contacts
   double kinetic_ = 0.0;
   EnergyLedger half_step_ahead_;  // part of the last step's works that lies past t
   double elastic_ = 0.0;

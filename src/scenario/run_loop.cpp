@@ -200,6 +200,7 @@ nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, c
   j["wall_s"] = loop.wall_s;
   j["particle_steps_per_s"] = loop.wall_s > 0 ? static_cast<double>(n) * static_cast<double>(loop.steps) / loop.wall_s : 0.0;
   j["neighbour_rebuilds"] = sim.rebuild_count;
+  j["body_contact_rebuilds"] = sim.body_rebuild_count;
   const EnergySnapshot e = sim.energy_snapshot();
   j["energy_balance_error"] = e.balance_error();
   j["energy_balance_error_max_abs"] = loop.max_abs_balance_error;
