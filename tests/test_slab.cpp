@@ -80,6 +80,12 @@ TEST(Slab, ConcretePackedAroundTheBarsWithoutOverlap) {
     EXPECT_LE(m.centres[k].z() + m.radii[k], 0.1 + 1e-3 * m.radii[k]);
   }
   for (std::size_t k = m.n_concrete; k < m.centres.size(); ++k) EXPECT_EQ(m.material[k], Material::Steel);
+  // Concrete in Morton order: consecutive DEs are neighbours in space, a few radii
+  // apart on average (in the packing's radius order they would be about a third of
+  // the slab apart, 0.15 m).
+  double step = 0.0;
+  for (std::size_t k = 1; k < m.n_concrete; ++k) step += (m.centres[k] - m.centres[k - 1]).norm();
+  EXPECT_LT(step / static_cast<double>(m.n_concrete - 1), 3.0 * 0.016);
   // The packing fills the room the bars leave: solid fraction of that volume.
   double volume = 0.0;
   for (std::size_t k = 0; k < m.n_concrete; ++k) volume += 4.0 / 3.0 * kPi * std::pow(m.radii[k], 3);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "build/spatial_order.hpp"
+
 namespace demcrete {
 
 namespace {
@@ -92,13 +94,21 @@ SlabModel build_slab(const SlabParams& slab, const RebarParams& rebar, const Pac
     const double ratio = overlap / std::min(r[c.first], r[c.second]);
     if (ratio > kSlabOverlapTolerance) keep[c.first] = 0;
   }
+  // The kept concrete DEs in Morton order (the packing lists them by radius, so
+  // a DE's neighbours would be scattered over the whole store).
+  std::vector<Vec3> kept_centres;
+  std::vector<double> kept_radii;
   for (std::size_t k = 0; k < np; ++k) {
     if (!keep[k]) {
       ++m.removed_for_rebar;
       continue;
     }
-    m.centres.push_back(m.packing.centres[k]);
-    m.radii.push_back(m.packing.radii[k]);
+    kept_centres.push_back(m.packing.centres[k]);
+    kept_radii.push_back(m.packing.radii[k]);
+  }
+  for (std::size_t k : morton_order(kept_centres, pp.r_min_m)) {
+    m.centres.push_back(kept_centres[k]);
+    m.radii.push_back(kept_radii[k]);
   }
   for (const CandidatePair& c : pairs) {
     if (c.first >= np || c.second < np || !keep[c.first]) continue;

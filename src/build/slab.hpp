@@ -26,7 +26,8 @@ std::vector<double> rebar_layer_heights(const SlabParams& slab, const RebarLayou
 // crossing a section normal to its bars, over that section (width x thickness).
 double reinforcement_pct_each_way_each_face(const SlabParams& slab, const RebarLayout& layout);
 
-// The assembled slab: concrete DEs first, then the rebar DEs.
+// The assembled slab: concrete DEs first (in Morton order), then the rebar DEs
+// (bar by bar, in order along each bar).
 struct SlabModel {
   std::vector<Vec3> centres;
   std::vector<double> radii;
