@@ -12,7 +12,7 @@ const std::string& default_scenario_toml() {
 [simulation]
 type = "impact"
 name = "impact-reference"
-duration_s = 0.011
+duration_s = 0.02         # SPEC 5: at least 11 ms; stops earlier once the missile has rested 1 ms or left the slab
 damping = 0.1
 dt_safety = 0.5         # half the stability bound: docs/model.md (0.25 changes the penetration by 0.1 %)
 seed = 1
