@@ -312,7 +312,7 @@ namespace {
 // DEs per block of the force loop: small enough to balance the threads, large
 // enough to amortise the per-block energy partial sums. Fixed (not derived from
 // the thread count), so the energy sums are the same with any number of threads.
-constexpr std::size_t kForceBlock = 256;
+constexpr std::size_t kForceBlock = 1024;
 
 // Interactions per batch of the force loop's kinematics pass (stack arrays).
 constexpr Index kKinematicsBatch = 16;
@@ -412,11 +412,21 @@ void Simulation::compute_interaction_forces() {
   // fewer at the high-index end of a lattice-ordered block).
   for_blocks_balanced(n, kForceBlock, s.first_offset, [&](std::size_t begin, std::size_t end, std::size_t block) {
     std::array<double, 4> dissipated{};  // friction, plastic, rupture, stored
+    // What the DEs of this block get as `second` from interactions whose `first` is
+    // in the block too, summed here in increasing interaction order (the DEs i come
+    // in increasing order, and so do their interactions); gather_forces adds the
+    // rest. With the DEs in a spatial order most links stay within a block, and the
+    // gather need not recompute their frame.
+    std::array<Vec3, kForceBlock> from_block_force, from_block_torque;
+    for (std::size_t q = 0; q < end - begin; ++q) {
+      from_block_force[q].setZero();
+      from_block_torque[q].setZero();
+    }
     for (std::size_t p = begin; p < end; ++p) {
       const Index i = static_cast<Index>(p);
       const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.angular_velocity[i];
       const double ri = P.radius[i];
-      Vec3 force_on_first = Vec3::Zero(), torque_on_first = Vec3::Zero();
+      Vec3 force_on_first = from_block_force[p - begin], torque_on_first = from_block_torque[p - begin];
       // Two passes over batches of the DE's interactions. The kinematics (two
       // distances, the frame rotation of the history vectors, the relative
       // velocity) are branch-free and independent from one interaction to the
@@ -591,6 +601,13 @@ void Simulation::compute_interaction_forces() {
           // -a_i (n x F_s) - M, on j -a_j (n x F_s) + M (gather_forces).
           force_on_first -= -normal_force * normal + shear;
           torque_on_first -= lever_i * normal.cross(shear) + moment;
+          // The same terms on j, when j is in this block and the gather would add
+          // them (it skips contacts without force): the same bits as it would.
+          if (j < end && !(normal_force == 0.0 && kind == InteractionKind::Contact)) {
+            const double lever_j = 0.5 * (distance - ri + rj);
+            from_block_force[j - begin] += -normal_force * normal + shear;
+            from_block_torque[j - begin] += moment - lever_j * normal.cross(shear);
+          }
         }
       }
       P.force[p] = force_on_first;
@@ -670,7 +687,8 @@ void Simulation::compute_body_contact_forces() {
 
 void Simulation::gather_forces() {
   // The force loop has written each DE's sum over the interactions of which it
-  // is `first`; each DE now adds those of which it is `second`, in increasing
+  // is `first`, and of those of which it is `second` whose `first` is in the same
+  // block; each DE now adds the other ones of which it is `second`, in increasing
   // interaction order, from the updated persistent state: f = -F n + F_s and
   // -a_j (n x F_s) + M, with n and a_j from the same positions (no per-step
   // result is stored per interaction). Fixed order per DE: bit-identical sums
@@ -685,10 +703,11 @@ void Simulation::gather_forces() {
       const double rj = P.radius[p];
       for (Index e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e) {
         const Index k = s.second_list[e];
+        const Index i = s.first[k];
+        if (i >= begin) continue;  // first in the same block: the force loop has added it
         const double normal_force = s.normal_force[k];
         // A contact without force (separated) holds no shear either: nothing to add.
         if (normal_force == 0.0 && s.kind[k] == InteractionKind::Contact) continue;
-        const Index i = s.first[k];
         const PairFrame frame = pair_frame(P.position[i], xj);
         const double lever_j = 0.5 * (frame.distance - P.radius[i] + rj);
         const Vec3& shear = s.shear_force[k];
