@@ -36,7 +36,7 @@ Index ParticleStore::add(const Vec3& x, double r, double density, Material m, bo
   mass.push_back(mm);
   inertia.push_back(0.4 * mm * r * r);
   material.push_back(m);
-  fixed.push_back(is_fixed ? 1 : 0);
+  fixed.push_back(is_fixed ? kFullyFixed : 0);
   return static_cast<Index>(position.size() - 1);
 }
 

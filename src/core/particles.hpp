@@ -7,9 +7,11 @@
 
 namespace demcrete {
 
-// ParticleStore::fixed value of a DE whose z motion is prescribed (it keeps its
+// ParticleStore::fixed values: 0 free; kFullyFixed, every DOF prescribed (it
+// keeps its velocity and spin); kAxialPrescribed, only z prescribed (it keeps its
 // z velocity) while x, y and the rotations follow the forces: the clamped end
 // layers of a specimen on frictionless platens.
+inline constexpr std::uint8_t kFullyFixed = 1;
 inline constexpr std::uint8_t kAxialPrescribed = 2;
 
 enum class Material : std::uint8_t { Concrete = 0, Steel = 1 };
@@ -26,7 +28,7 @@ struct ParticleStore {
   std::vector<double> mass;            // kg
   std::vector<double> inertia;         // kg m^2 (2/5 m R^2)
   std::vector<Material> material;
-  std::vector<std::uint8_t> fixed;     // 1: all DOFs prescribed, keeps its velocity; kAxialPrescribed: only z
+  std::vector<std::uint8_t> fixed;     // 0, kFullyFixed or kAxialPrescribed (above)
 
   std::size_t size() const { return position.size(); }
   void reserve(std::size_t n);

@@ -763,7 +763,7 @@ void Simulation::integrate() {
   auto& acc = part.acc;
   for (std::size_t p = begin; p < end; ++p) {
     const double m = P.mass[p], inertia = P.inertia[p];
-    if (P.fixed[p] == 1) {
+    if (P.fixed[p] == kFullyFixed) {
       // Prescribed motion: the work the boundary does on the system is minus the
       // power of the forces the system exerts on it.
       acc[3] -= (P.force[p].dot(P.velocity[p]) + P.torque[p].dot(P.angular_velocity[p])) * step;
@@ -820,8 +820,9 @@ void Simulation::integrate() {
   // so the list may be rebuilt a little earlier than needed, never later. The
   // forces do not depend on when it is rebuilt (a pair leaves or joins the list
   // only while it is apart, without force or history).
-  max_displacement_ += std::sqrt(max_speed2) * step;
-  max_displacement_bodies_ += std::sqrt(max_speed2) * step;
+  const double largest_displacement = std::sqrt(max_speed2) * step;
+  max_displacement_ += largest_displacement;
+  max_displacement_bodies_ += largest_displacement;
 
   for (Wall& w : walls) {
     // w.force is what the DEs exert on the wall: the wall does minus its power.

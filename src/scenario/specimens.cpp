@@ -136,7 +136,7 @@ class UniaxialRun : public PreparedRun {
     }
   }
 
-  bool clamped() const { return sim_.walls.empty(); }
+  bool clamped() const { return sim_.params.specimen.ends == SpecimenEnds::Clamped; }
   // Platen displacement over the initial height (positive in compression).
   double axial_strain() const {
     if (clamped()) return (clamp_length0_ - (mean_z(clamped_[1]) - mean_z(clamped_[0]))) / height0_;
