@@ -21,6 +21,14 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No fused multiply-add contraction: a*b + c is rounded twice on every
+# processor, so the AVX2/AVX-512 variants of the link kernel (and a
+# DEMCRETE_NATIVE build) compute the same bits as the baseline build.
+add_compile_options(-ffp-contract=off)
+# errno is never read after a math call and no floating-point trap is ever
+# enabled: without these the vectoriser may not turn a square root or a
+# division under a select into SIMD code. Neither changes a computed value.
+add_compile_options(-fno-math-errno -fno-trapping-math)
 if(DEMCRETE_NATIVE)
   add_compile_options(-march=native)
 endif()

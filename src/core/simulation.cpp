@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/link_kernel.hpp"
 #include "core/parallel.hpp"
 #include "laws/concrete_law.hpp"
 #include "laws/contact_law.hpp"
@@ -314,10 +315,7 @@ namespace {
 // the thread count), so the energy sums are the same with any number of threads.
 constexpr std::size_t kForceBlock = 1024;
 
-// Interactions per batch of the force loop's kinematics pass (stack arrays).
-constexpr Index kKinematicsBatch = 16;
-
-// What the kinematics pass hands to the law pass, per interaction.
+// What the general path of the force loop takes from the kernel's batch, per interaction.
 struct PairKinematics {
   Vec3 normal;                // n, from i to j
   Vec3 shear;                 // the stored shear turned with the frame, in the tangent plane
@@ -326,6 +324,12 @@ struct PairKinematics {
   Vec3 rotation_increment;    // rad, (w_j - w_i) dt
   double distance, distance_prev, lever_i, radius_j;
 };
+
+inline PairKinematics batch_kinematics(const LinkBatch& b, Index l) {
+  auto vec = [l](const double (&a)[3][kLinkBatch]) { return Vec3(a[0][l], a[1][l], a[2][l]); };
+  return {vec(b.normal), vec(b.shear), vec(b.moment), vec(b.tangential_increment), vec(b.rotation_increment),
+          b.distance[l], b.distance_prev[l], b.lever_i[l], b.radius_j[l]};
+}
 
 // Unit normal from DE i to DE j and their centre distance. The force loop and
 // the gather of the `second` DEs both call this on the same positions, so they
@@ -345,45 +349,6 @@ inline PairFrame pair_frame(const Vec3& xi, const Vec3& xj) {
 }
 
 }  // namespace
-
-// SPEC 3.1-3.3 for a concrete link with no history that stays on AB/AE and
-// within its Mohr-Coulomb limit this step: by far the most common case. The
-// same arithmetic, in the same order, as concrete_link_constants,
-// concrete_normal_force and concrete_shear_moment on that branch (so the same
-// bits), without the constants of the branches it does not reach. Returns
-// false, with nothing changed, when the step leaves that branch (past delta1 or
-// w_t, or sliding): the general path then takes it.
-struct ElasticLinkStep {
-  double normal_force;      // N
-  double normal_stiffness;  // N/m, K_n
-  double inverse_normal_stiffness;
-  double moment_dissipated;  // J
-};
-
-inline bool virgin_elastic_link_step(const ConcreteMaterial& m, double ri, double rj, double opening, Vec3& shear,
-                                     Vec3& moment, const Vec3& tangential_increment, const Vec3& rotation_increment,
-                                     ElasticLinkStep& out) {
-  const double mean_radius = 0.5 * (ri + rj);
-  const double section = 0.5 * kPi * (ri * ri + rj * rj);
-  const double kn = m.young_pa * mean_radius;
-  const double inverse_kn = 1.0 / kn;
-  const double yield_force = m.sigma_c1_pa * section;
-  if (!m.brittle && -opening > yield_force * inverse_kn) return false;      // onto BC
-  if (opening > m.tension_ratio * yield_force * inverse_kn) return false;  // past w_t: softening or rupture
-  const double normal_force = kn * (opening + 0.0);                          // AB or AE (plastic closure 0)
-  const double ks = m.ks_over_kn * kn;
-  const double shear_limit = std::max(0.0, m.cohesion_pa * section - normal_force * m.tan_friction);
-  const Vec3 shear_increment = -ks * tangential_increment;
-  if ((shear + shear_increment).squaredNorm() > shear_limit * shear_limit) return false;  // slides
-  shear += shear_increment;
-  const double kr = m.rolling_stiffness * ks * mean_radius * mean_radius;
-  const double moment_limit = m.moment_limit * std::abs(normal_force) * mean_radius;
-  out.moment_dissipated = limited_spring_increment(moment, -kr * rotation_increment, moment_limit, kr);
-  out.normal_force = normal_force;
-  out.normal_stiffness = kn;
-  out.inverse_normal_stiffness = inverse_kn;
-  return true;
-}
 
 void Simulation::compute_interaction_forces() {
   InteractionStore& s = interactions;
@@ -407,76 +372,83 @@ void Simulation::compute_interaction_forces() {
   // block: friction, plastic and rupture dissipation, and the elastic energy
   // stored at this step's positions (deterministic sums).
   const std::size_t n = P.size();
+  LinkKernelContext kernel;
+  kernel.position = as_doubles(P.position.data());
+  kernel.velocity = as_doubles(P.velocity.data());
+  kernel.angular_velocity = as_doubles(P.angular_velocity.data());
+  kernel.radius = P.radius.data();
+  kernel.step = step;
+  kernel.concrete = concrete;
+  kernel.inverse_ks_over_kn = inverse_ks_over_kn;
+  kernel.inverse_beta = inverse_beta;
   std::vector<std::array<double, 4>> partial(block_count(n, kForceBlock));
   // Threads take runs of blocks of equal interaction counts (first-role links are
   // fewer at the high-index end of a lattice-ordered block).
   for_blocks_balanced(n, kForceBlock, s.first_offset, [&](std::size_t begin, std::size_t end, std::size_t block) {
     std::array<double, 4> dissipated{};  // friction, plastic, rupture, stored
-    // What the DEs of this block get as `second` from interactions whose `first` is
-    // in the block too, summed here in increasing interaction order (the DEs i come
-    // in increasing order, and so do their interactions); gather_forces adds the
-    // rest. With the DEs in a spatial order most links stay within a block, and the
-    // gather need not recompute their frame.
-    std::array<Vec3, kForceBlock> from_block_force, from_block_torque;
+    // Each DE's sum over the interactions of which it is `first`, and over those of
+    // which it is `second` whose `first` is in the block too; gather_forces adds
+    // the rest. With the DEs in a spatial order most links stay within a block,
+    // and the gather need not recompute their frame.
+    std::array<Vec3, kForceBlock> block_force, block_torque;
     for (std::size_t q = 0; q < end - begin; ++q) {
-      from_block_force[q].setZero();
-      from_block_torque[q].setZero();
+      block_force[q].setZero();
+      block_torque[q].setZero();
     }
-    for (std::size_t p = begin; p < end; ++p) {
-      const Index i = static_cast<Index>(p);
-      const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.angular_velocity[i];
-      const double ri = P.radius[i];
-      Vec3 force_on_first = from_block_force[p - begin], torque_on_first = from_block_torque[p - begin];
-      // Two passes over batches of the DE's interactions. The kinematics (two
-      // distances, the frame rotation of the history vectors, the relative
-      // velocity) are branch-free and independent from one interaction to the
-      // next, so computing them for the whole batch first lets the processor
-      // overlap their long chains of square roots and divisions; the law, with
-      // its branches, follows. Same arithmetic as one pass (same bits).
-      const Index k_end = s.first_offset[p + 1];
-      for (Index k_batch = s.first_offset[p]; k_batch < k_end; k_batch += kKinematicsBatch) {
-        const Index batch_end = std::min<Index>(k_end, k_batch + kKinematicsBatch);
-        PairKinematics kinematics[kKinematicsBatch];
-        for (Index k = k_batch; k < batch_end; ++k) {
-          PairKinematics& q = kinematics[k - k_batch];
-          const Index j = s.second[k];
-          const PairFrame frame = pair_frame(xi, P.position[j]);
-          const Vec3& normal = frame.normal;
-          const double distance = frame.distance;
-          const double rj = P.radius[j];
-          const Vec3 vj = P.velocity[j], wj = P.angular_velocity[j];
-          // Positions one step back (leapfrog: x(t - dt) = x(t) - v(t - dt/2) dt) give the
-          // previous normal and distance: history vectors turn with the frame.
-          const Vec3 d_prev = frame.branch - (vj - vi) * step;
-          const double distance_prev = d_prev.norm();
-          const Vec3 normal_prev = d_prev * (1.0 / distance_prev);
-          const double twist = 0.5 * (wi + wj).dot(normal) * step;
-          const Vec3 frame_rotation = normal_prev.cross(normal) + twist * normal;
-          q.shear = s.shear_force[k];
-          rotate_with_frame(q.shear, frame_rotation);
-          q.shear -= q.shear.dot(normal) * normal;
-          q.moment = s.moment[k];  // zero for a contact
-          rotate_with_frame(q.moment, frame_rotation);
-          // Contact point: the middle of the overlap (or of the gap, for a link);
-          // lever arms arm_i = a_i n from i, arm_j = -a_j n from j.
-          const double lever_i = 0.5 * (distance + ri - rj);
-          const double lever_j = 0.5 * (distance - ri + rj);
-          // v_rel = (v_j + w_j x arm_j) - (v_i + w_i x arm_i) = (v_j - v_i) - (a_j w_j + a_i w_i) x n.
-          const Vec3 v_rel = (vj - vi) - (lever_j * wj + lever_i * wi).cross(normal);
-          q.tangential_increment = (v_rel - v_rel.dot(normal) * normal) * step;
-          q.rotation_increment = (wj - wi) * step;
-          q.normal = normal;
-          q.distance = distance;
-          q.distance_prev = distance_prev;
-          q.lever_i = lever_i;
-          q.radius_j = rj;
+    // The block's interactions, in store order (by first DE, then second), in
+    // batches: the vectorised kernel (core/link_kernel.cpp) computes the
+    // kinematics of every interaction of the batch, and the whole step of the
+    // virgin elastic links; the general path below takes the others. Every sum
+    // is then taken in increasing interaction order, as in one scalar pass: a
+    // DE's sum gets its `second` terms from the DEs before it in the block, then
+    // its own `first` terms.
+    LinkBatch batch;
+    const Index k_stop = s.first_offset[end];
+    for (Index k_batch = s.first_offset[begin]; k_batch < k_stop; k_batch += kLinkBatch) {
+      const Index batch_end = std::min<Index>(k_stop, k_batch + kLinkBatch);
+      batch.count = static_cast<int>(batch_end - k_batch);
+      for (int l = 0; l < kLinkBatch; ++l) {
+        // Lanes past the end repeat the batch's first interaction, as inactive lanes.
+        const Index k = l < batch.count ? k_batch + static_cast<Index>(l) : k_batch;
+        const LinkHistory& h = s.history[k];
+        batch.first[l] = s.first[k];
+        batch.second[l] = s.second[k];
+        batch.d_init[l] = h.d_init;
+        batch.virgin[l] = l < batch.count && s.kind[k] == InteractionKind::ConcreteLink &&
+                          h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
+        for (int a = 0; a < 3; ++a) {
+          batch.shear_before[a][l] = s.shear_force[k][a];
+          batch.moment_before[a][l] = s.moment[k][a];
         }
-        for (Index k = k_batch; k < batch_end; ++k) {
-          const PairKinematics& q = kinematics[k - k_batch];
-          const Index j = s.second[k];
+        batch.normal_force_before[l] = s.normal_force[k];
+      }
+      link_batch_kernel(kernel, batch);
+      for (Index k = k_batch; k < batch_end; ++k) {
+        const Index l = k - k_batch;
+        const Index i = s.first[k], j = s.second[k];
+        Vec3& force_on_first = block_force[i - begin];
+        Vec3& torque_on_first = block_torque[i - begin];
+        if (batch.fast[l]) {
+          const Vec3 f(batch.force_on_second[0][l], batch.force_on_second[1][l], batch.force_on_second[2][l]);
+          s.shear_force[k] = Vec3(batch.shear_after[0][l], batch.shear_after[1][l], batch.shear_after[2][l]);
+          s.moment[k] = Vec3(batch.moment_after[0][l], batch.moment_after[1][l], batch.moment_after[2][l]);
+          s.normal_force[k] = batch.normal_force_after[l];
+          dissipated[1] += batch.plastic[l];
+          dissipated[3] += batch.stored[l];
+          force_on_first -= f;
+          torque_on_first += Vec3(batch.torque_on_first[0][l], batch.torque_on_first[1][l], batch.torque_on_first[2][l]);
+          if (j < end) {
+            block_force[j - begin] += f;
+            block_torque[j - begin] +=
+                Vec3(batch.torque_on_second[0][l], batch.torque_on_second[1][l], batch.torque_on_second[2][l]);
+          }
+          continue;
+        }
+        {
+          const PairKinematics q = batch_kinematics(batch, l);
           const Vec3& normal = q.normal;
           const double distance = q.distance, distance_prev = q.distance_prev, lever_i = q.lever_i;
-          const double rj = q.radius_j;
+          const double ri = batch.radius_i[l], rj = q.radius_j;
           LinkHistory& h = s.history[k];
           InteractionKind kind = s.kind[k];
           double touch = 0.0;
@@ -509,23 +481,12 @@ void Simulation::compute_interaction_forces() {
             double kn, inverse_ks, inverse_kr, stored_before, stored_after;
             bool broke;
             ShearMomentOutcome sm;
-            // A virgin link on AB/AE before and after the step stores K_n w^2/2 and
-            // dissipates nothing: the common case skips the general energy function.
+            // A virgin link on AB/AE before and after the step stores K_n w^2/2: the
+            // energy of the links leaving it skips the general energy function.
             const bool virgin = kind == InteractionKind::ConcreteLink && before.state == LinkState::Elastic &&
                                 before.max_closure == 0.0 && before.max_opening == 0.0;
-            ElasticLinkStep elastic;
-            if (virgin && virgin_elastic_link_step(concrete, ri, rj, opening, shear, moment, tangential_increment,
-                                                   rotation_increment, elastic)) {
-              kn = elastic.normal_stiffness;
-              inverse_ks = elastic.inverse_normal_stiffness * inverse_ks_over_kn;
-              const double inverse_mean_radius = young * elastic.inverse_normal_stiffness;
-              inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
-              normal_force = elastic.normal_force;
-              broke = false;
-              sm.moment_dissipated = elastic.moment_dissipated;
-              stored_before = 0.5 * kn * opening_prev * opening_prev;
-              stored_after = 0.5 * kn * opening * opening;
-            } else if (kind == InteractionKind::ConcreteLink) {
+            // (The virgin links that stay on AB/AE were done by the kernel.)
+            if (kind == InteractionKind::ConcreteLink) {
               const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, concrete);
               kn = c.normal_stiffness;
               inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
@@ -605,13 +566,15 @@ void Simulation::compute_interaction_forces() {
           // them (it skips contacts without force): the same bits as it would.
           if (j < end && !(normal_force == 0.0 && kind == InteractionKind::Contact)) {
             const double lever_j = 0.5 * (distance - ri + rj);
-            from_block_force[j - begin] += -normal_force * normal + shear;
-            from_block_torque[j - begin] += moment - lever_j * normal.cross(shear);
+            block_force[j - begin] += -normal_force * normal + shear;
+            block_torque[j - begin] += moment - lever_j * normal.cross(shear);
           }
         }
       }
-      P.force[p] = force_on_first;
-      P.torque[p] = torque_on_first;
+    }
+    for (std::size_t p = begin; p < end; ++p) {
+      P.force[p] = block_force[p - begin];
+      P.torque[p] = block_torque[p - begin];
     }
     partial[block] = dissipated;
   });

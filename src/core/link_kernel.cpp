@@ -1,0 +1,173 @@
+#include "core/link_kernel.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace demcrete {
+
+// One variant per instruction set, picked by the loader from the processor
+// (GCC function multi-versioning); the default build stays runnable anywhere.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
+#define DEMCRETE_TARGET_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
+#else
+#define DEMCRETE_TARGET_CLONES
+#endif
+
+DEMCRETE_TARGET_CLONES
+void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
+  const double* const x = c.position;
+  const double* const v = c.velocity;
+  const double* const w = c.angular_velocity;
+  const double step = c.step;
+  const ConcreteMaterial& m = c.concrete;
+  const double half_pi = 0.5 * kPi;
+  // The brittle law has no BC: its compression is unbounded (x 1 keeps the bits).
+  const double compression_bound = m.brittle ? std::numeric_limits<double>::infinity() : 1.0;
+
+#pragma omp simd
+  for (int l = 0; l < kLinkBatch; ++l) {
+    const Index i = b.first[l], j = b.second[l];
+    const double xi0 = x[3 * i], xi1 = x[3 * i + 1], xi2 = x[3 * i + 2];
+    const double vi0 = v[3 * i], vi1 = v[3 * i + 1], vi2 = v[3 * i + 2];
+    const double wi0 = w[3 * i], wi1 = w[3 * i + 1], wi2 = w[3 * i + 2];
+    const double ri = c.radius[i];
+    // Frame: n = (x_j - x_i)/D (pair_frame in simulation.cpp).
+    const double br0 = x[3 * j] - xi0, br1 = x[3 * j + 1] - xi1, br2 = x[3 * j + 2] - xi2;
+    const double distance = std::sqrt(br0 * br0 + br1 * br1 + br2 * br2);
+    const double inverse_distance = 1.0 / distance;
+    const double n0 = br0 * inverse_distance, n1 = br1 * inverse_distance, n2 = br2 * inverse_distance;
+    const double rj = c.radius[j];
+    const double vj0 = v[3 * j], vj1 = v[3 * j + 1], vj2 = v[3 * j + 2];
+    const double wj0 = w[3 * j], wj1 = w[3 * j + 1], wj2 = w[3 * j + 2];
+    const double dv0 = vj0 - vi0, dv1 = vj1 - vi1, dv2 = vj2 - vi2;
+    // Positions one step back (leapfrog): the previous normal and distance.
+    const double p0 = br0 - dv0 * step, p1 = br1 - dv1 * step, p2 = br2 - dv2 * step;
+    const double distance_prev = std::sqrt(p0 * p0 + p1 * p1 + p2 * p2);
+    const double inverse_prev = 1.0 / distance_prev;
+    const double np0 = p0 * inverse_prev, np1 = p1 * inverse_prev, np2 = p2 * inverse_prev;
+    const double twist = 0.5 * ((wi0 + wj0) * n0 + (wi1 + wj1) * n1 + (wi2 + wj2) * n2) * step;
+    // Frame rotation phi = n_prev x n + twist n.
+    const double f0 = (np1 * n2 - np2 * n1) + twist * n0;
+    const double f1 = (np2 * n0 - np0 * n2) + twist * n1;
+    const double f2 = (np0 * n1 - np1 * n0) + twist * n2;
+    // The history vectors turned with the frame, their length kept.
+    auto rotate = [&](double& a0, double& a1, double& a2) {
+      const double magnitude2 = a0 * a0 + a1 * a1 + a2 * a2;
+      const double t0 = a0 + (f1 * a2 - f2 * a1);
+      const double t1 = a1 + (f2 * a0 - f0 * a2);
+      const double t2 = a2 + (f0 * a1 - f1 * a0);
+      const double turned2 = t0 * t0 + t1 * t1 + t2 * t2;
+      const bool zero = magnitude2 == 0.0;
+      const double scale = std::sqrt(magnitude2 / (zero ? 1.0 : turned2));
+      a0 = zero ? a0 : t0 * scale;
+      a1 = zero ? a1 : t1 * scale;
+      a2 = zero ? a2 : t2 * scale;
+    };
+    double s0 = b.shear_before[0][l], s1 = b.shear_before[1][l], s2 = b.shear_before[2][l];
+    rotate(s0, s1, s2);
+    const double s_normal = s0 * n0 + s1 * n1 + s2 * n2;
+    s0 -= s_normal * n0;
+    s1 -= s_normal * n1;
+    s2 -= s_normal * n2;
+    double m0 = b.moment_before[0][l], m1 = b.moment_before[1][l], m2 = b.moment_before[2][l];
+    rotate(m0, m1, m2);
+    // Contact point: the middle of the overlap (or gap); levers a_i, a_j.
+    const double lever_i = 0.5 * (distance + ri - rj);
+    const double lever_j = 0.5 * (distance - ri + rj);
+    // v_rel = (v_j - v_i) - (a_j w_j + a_i w_i) x n.
+    const double a0 = lever_j * wj0 + lever_i * wi0, a1 = lever_j * wj1 + lever_i * wi1,
+                 a2 = lever_j * wj2 + lever_i * wi2;
+    const double vr0 = dv0 - (a1 * n2 - a2 * n1);
+    const double vr1 = dv1 - (a2 * n0 - a0 * n2);
+    const double vr2 = dv2 - (a0 * n1 - a1 * n0);
+    const double vr_normal = vr0 * n0 + vr1 * n1 + vr2 * n2;
+    const double ti0 = (vr0 - vr_normal * n0) * step, ti1 = (vr1 - vr_normal * n1) * step,
+                 ti2 = (vr2 - vr_normal * n2) * step;
+    const double ri0 = (wj0 - wi0) * step, ri1 = (wj1 - wi1) * step, ri2 = (wj2 - wi2) * step;
+
+    b.normal[0][l] = n0, b.normal[1][l] = n1, b.normal[2][l] = n2;
+    b.shear[0][l] = s0, b.shear[1][l] = s1, b.shear[2][l] = s2;
+    b.moment[0][l] = m0, b.moment[1][l] = m1, b.moment[2][l] = m2;
+    b.tangential_increment[0][l] = ti0, b.tangential_increment[1][l] = ti1, b.tangential_increment[2][l] = ti2;
+    b.rotation_increment[0][l] = ri0, b.rotation_increment[1][l] = ri1, b.rotation_increment[2][l] = ri2;
+    b.distance[l] = distance;
+    b.distance_prev[l] = distance_prev;
+    b.lever_i[l] = lever_i;
+    b.lever_j[l] = lever_j;
+    b.radius_i[l] = ri;
+    b.radius_j[l] = rj;
+
+    // The virgin elastic link (virgin_elastic_link_step's arithmetic).
+    const double opening = distance - b.d_init[l], opening_prev = distance_prev - b.d_init[l];
+    const double mean_radius = 0.5 * (ri + rj);
+    const double section = half_pi * (ri * ri + rj * rj);
+    const double kn = m.young_pa * mean_radius;
+    const double inverse_kn = 1.0 / kn;
+    const double yield_force = m.sigma_c1_pa * section;
+    // Bitwise & rather than &&: no branch in the loop.
+    bool ok = b.virgin[l] != 0;
+    ok &= !(-opening > yield_force * inverse_kn * compression_bound);  // onto BC
+    ok &= !(opening > m.tension_ratio * yield_force * inverse_kn);  // past w_t
+    const double force = kn * (opening + 0.0);
+    const double ks = m.ks_over_kn * kn;
+    const double shear_limit = std::max(0.0, m.cohesion_pa * section - force * m.tan_friction);
+    const double si0 = -ks * ti0, si1 = -ks * ti1, si2 = -ks * ti2;
+    const double st0 = s0 + si0, st1 = s1 + si1, st2 = s2 + si2;
+    ok &= !(st0 * st0 + st1 * st1 + st2 * st2 > shear_limit * shear_limit);  // slides
+    // Moment: limited_spring_increment with limit eta |F| R_avg and stiffness k_r.
+    const double kr = m.rolling_stiffness * ks * mean_radius * mean_radius;
+    const double limit = m.moment_limit * std::abs(force) * mean_radius;
+    const double limit2 = limit * limit;
+    const double before2 = m0 * m0 + m1 * m1 + m2 * m2;
+    // Every quotient is computed in every lane, from a safe denominator where
+    // its lane does not use it, and the result selected.
+    const bool over_before = before2 > limit2;
+    const bool stiff = kr > 0.0;
+    const double slip_before = over_before & stiff ? 0.5 * (before2 - limit2) / (stiff ? kr : 1.0) : 0.0;
+    const double scale_before = over_before ? limit / std::sqrt(over_before ? before2 : 1.0) : 1.0;
+    double mt0 = over_before ? m0 * scale_before : m0;
+    double mt1 = over_before ? m1 * scale_before : m1;
+    double mt2 = over_before ? m2 * scale_before : m2;
+    mt0 += -kr * ri0;
+    mt1 += -kr * ri1;
+    mt2 += -kr * ri2;
+    const double after2 = mt0 * mt0 + mt1 * mt1 + mt2 * mt2;
+    const double magnitude = std::sqrt(after2);
+    const bool over_after = (after2 > limit2) & (magnitude > limit);
+    const double slip_after = over_after & stiff ? limit * (magnitude - limit) / (stiff ? kr : 1.0) : 0.0;
+    const double scale_after = over_after ? limit / (over_after ? magnitude : 1.0) : 1.0;
+    mt0 = over_after ? mt0 * scale_after : mt0;
+    mt1 = over_after ? mt1 * scale_after : mt1;
+    mt2 = over_after ? mt2 * scale_after : mt2;
+    const double moment_dissipated = slip_before + (over_after ? slip_after : 0.0);
+    // Energies, as the general path computes them.
+    const double inverse_ks = inverse_kn * c.inverse_ks_over_kn;
+    const double inverse_mean_radius = m.young_pa * inverse_kn;
+    const double inverse_kr = inverse_ks * c.inverse_beta * inverse_mean_radius * inverse_mean_radius;
+    const double stored_before = 0.5 * kn * opening_prev * opening_prev;
+    const double stored_after = 0.5 * kn * opening * opening;
+    const double force_prev = b.normal_force_before[l];
+    const double normal_work = 0.5 * (force_prev + force) * (opening - opening_prev);
+    const double normal_dissipated = normal_work - (stored_after - stored_before);
+    b.plastic[l] = normal_dissipated + moment_dissipated;
+    b.stored[l] = stored_after + 0.5 * (st0 * st0 + st1 * st1 + st2 * st2) * inverse_ks +
+                  0.5 * (mt0 * mt0 + mt1 * mt1 + mt2 * mt2) * inverse_kr;
+    // Forces: on j, -F n + F_s; torques -(a_i n x F_s + M) on i, M - a_j n x F_s on j.
+    const double c0 = n1 * st2 - n2 * st1, c1 = n2 * st0 - n0 * st2, c2 = n0 * st1 - n1 * st0;
+    b.force_on_second[0][l] = -force * n0 + st0;
+    b.force_on_second[1][l] = -force * n1 + st1;
+    b.force_on_second[2][l] = -force * n2 + st2;
+    b.torque_on_first[0][l] = -(lever_i * c0 + mt0);
+    b.torque_on_first[1][l] = -(lever_i * c1 + mt1);
+    b.torque_on_first[2][l] = -(lever_i * c2 + mt2);
+    b.torque_on_second[0][l] = mt0 - lever_j * c0;
+    b.torque_on_second[1][l] = mt1 - lever_j * c1;
+    b.torque_on_second[2][l] = mt2 - lever_j * c2;
+    b.fast[l] = ok ? 1 : 0;
+    b.shear_after[0][l] = st0, b.shear_after[1][l] = st1, b.shear_after[2][l] = st2;
+    b.moment_after[0][l] = mt0, b.moment_after[1][l] = mt1, b.moment_after[2][l] = mt2;
+    b.normal_force_after[l] = force;
+  }
+}
+
+}  // namespace demcrete

@@ -1,0 +1,81 @@
+// The vectorised part of the force loop (docs/performance.md): for a batch of
+// kLinkBatch consecutive interactions of the store (of one or more `first` DEs),
+// the kinematics of every interaction, and the whole step of every concrete link
+// that is virgin (never past delta1 or w_t) and stays on AB/AE within its
+// Mohr-Coulomb limit: by far the most common case. Written as straight-line
+// arithmetic over structure-of-arrays lanes, with the law's branches as
+// selects, so that the compiler turns it into SIMD code; compiled for the
+// baseline, AVX2 and AVX-512 processors, chosen at run time. The arithmetic is
+// that of concrete_link_constants, concrete_normal_force and
+// concrete_shear_moment (laws/concrete_law.hpp) on that branch, in the same
+// order, and floating-point contraction is off (CMakeLists.txt): every variant
+// computes the same bits as the scalar functions.
+//
+// What leaves that branch (a contact, a rebar link, a link past delta1 or w_t,
+// a link that slides) is marked `fast = 0`, and the caller's general path takes
+// it from the kinematics.
+#pragma once
+#include <cstdint>
+
+#include "core/vec.hpp"
+#include "laws/concrete_law.hpp"
+
+namespace demcrete {
+
+inline constexpr int kLinkBatch = 16;
+
+// The kernel reads and writes arrays of Vec3 as xyz triples of doubles.
+static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
+inline double* as_doubles(Vec3* v) { return reinterpret_cast<double*>(v); }
+inline const double* as_doubles(const Vec3* v) { return reinterpret_cast<const double*>(v); }
+
+// What one step needs beyond the batch: the DE arrays and the law.
+struct LinkKernelContext {
+  const double* position;          // xyz per DE, m
+  const double* velocity;          // xyz per DE, m/s (t - dt/2)
+  const double* angular_velocity;  // xyz per DE, rad/s (t - dt/2)
+  const double* radius;            // m
+  double step;                     // s, 0 at the first evaluation
+  ConcreteMaterial concrete;
+  double inverse_ks_over_kn;       // 0 when ks/kn = 0
+  double inverse_beta;             // 1/beta_r, 0 when beta_r = 0
+};
+
+// Structure of arrays over the lanes of a batch. Lanes past `count` (the last
+// batch of a block) are filled by the caller with a copy of a real lane and
+// their results ignored: the kernel always runs all kLinkBatch lanes, which
+// keeps it free of a scalar remainder loop.
+struct LinkBatch {
+  // Filled by the caller: the interaction and its state before the step.
+  int count = 0;
+  Index first[kLinkBatch];          // DE i
+  Index second[kLinkBatch];         // DE j
+  double d_init[kLinkBatch];        // m (unused for a contact)
+  std::int32_t virgin[kLinkBatch];  // 1: a concrete link, Elastic, never past delta1 or w_t
+  double shear_before[3][kLinkBatch];   // N, stored shear force
+  double moment_before[3][kLinkBatch];  // N m, stored moment
+  double normal_force_before[kLinkBatch];  // N, at the last step
+  // Kinematics, every lane.
+  double normal[3][kLinkBatch];     // n from i to j
+  double shear[3][kLinkBatch];      // the stored shear turned with the frame, in the tangent plane
+  double moment[3][kLinkBatch];     // the stored moment turned with the frame
+  double tangential_increment[3][kLinkBatch];  // m, du_s of j relative to i at the contact point
+  double rotation_increment[3][kLinkBatch];    // rad, (w_j - w_i) dt
+  double distance[kLinkBatch], distance_prev[kLinkBatch];  // m
+  double lever_i[kLinkBatch], lever_j[kLinkBatch];         // m, contact point from i and from j
+  double radius_i[kLinkBatch], radius_j[kLinkBatch];       // m
+  // Results of the lanes with fast = 1 (the others: unspecified).
+  std::int32_t fast[kLinkBatch];
+  double shear_after[3][kLinkBatch];      // N, the new stored shear
+  double moment_after[3][kLinkBatch];     // N m, the new stored moment
+  double normal_force_after[kLinkBatch];  // N
+  double force_on_second[3][kLinkBatch];  // N, -F n + F_s (the first DE gets minus this)
+  double torque_on_first[3][kLinkBatch];  // N m, -(a_i n x F_s + M)
+  double torque_on_second[3][kLinkBatch];  // N m, M - a_j n x F_s
+  double plastic[kLinkBatch];              // J, dissipated this step (normal round-off + moment slip)
+  double stored[kLinkBatch];               // J, elastic energy at this step's positions
+};
+
+void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b);
+
+}  // namespace demcrete
