@@ -739,11 +739,14 @@ void Simulation::integrate() {
       // Cundall local damping, per DOF, against the sign of the mid-step velocity estimate (SPEC 2).
       Vec3 damping_force = Vec3::Zero(), damping_torque = Vec3::Zero();
       if (alpha > 0.0) {
+        // sign(x) as (x > 0) - (x < 0): the same 1, -1 or 0, without a branch (the
+        // signs of a vibrating packing are as good as random to a branch predictor).
+        auto sign = [](double x) { return static_cast<double>(int(x > 0.0) - int(x < 0.0)); };
         for (int a = 0; a < 3; ++a) {
           const double v_est = v_old[a] + 0.5 * step * force[a] / m;
           const double w_est = w_old[a] + 0.5 * step * P.torque[p][a] / inertia;
-          damping_force[a] = -alpha * std::fabs(force[a]) * (v_est > 0.0 ? 1.0 : v_est < 0.0 ? -1.0 : 0.0);
-          damping_torque[a] = -alpha * std::fabs(P.torque[p][a]) * (w_est > 0.0 ? 1.0 : w_est < 0.0 ? -1.0 : 0.0);
+          damping_force[a] = -alpha * std::fabs(force[a]) * sign(v_est);
+          damping_torque[a] = -alpha * std::fabs(P.torque[p][a]) * sign(w_est);
         }
       }
       Vec3 v_new = v_old + (force + damping_force) * (step / m);
