@@ -52,9 +52,9 @@ inline Footprint footprint(const Simulation& sim) {
   Footprint f;
   f.particle_bytes = capacity_bytes(P.position) + capacity_bytes(P.velocity) + capacity_bytes(P.angular_velocity) +
                      capacity_bytes(P.force) + capacity_bytes(P.torque) + capacity_bytes(P.radius) +
-                     capacity_bytes(P.mass) + capacity_bytes(P.inertia) + capacity_bytes(P.material) +
+                     capacity_bytes(P.mass) + capacity_bytes(P.material) +
                      capacity_bytes(P.fixed) + capacity_bytes(s.first_offset) + capacity_bytes(s.second_offset);
-  f.interaction_bytes = capacity_bytes(s.first) + capacity_bytes(s.second) + capacity_bytes(s.kind) +
+  f.interaction_bytes = capacity_bytes(s.first) + capacity_bytes(s.second) +
                         capacity_bytes(s.history) + capacity_bytes(s.shear_force) + capacity_bytes(s.moment) +
                         capacity_bytes(s.normal_force) + capacity_bytes(s.second_list);
   return f;

@@ -75,7 +75,7 @@ TEST(Bonded, RebarBarYieldsAtFyAndBreaksAtRuptureStrain) {
   sim.initialise();
   ASSERT_EQ(sim.initial_link_count(), static_cast<std::size_t>(n - 1));
   for (std::size_t k = 0; k < sim.interactions.size(); ++k)
-    ASSERT_EQ(sim.interactions.kind[k], InteractionKind::SteelLink);
+    ASSERT_EQ(sim.interactions.history[k].kind, InteractionKind::SteelLink);
   const double f_y = 500e6 * kPi * r * r;
   const double d_init = 2 * r;
   double force_at_yield = 0, force_at_half_strain = 0;

@@ -534,9 +534,10 @@ TEST(ConcreteShear, StoredEnergy) {
 }
 
 TEST(LinkHistory, PerLinkStateSize) {
-  // docs/model-laws.md: 32 bytes of history + 2 x 24 bytes (shear, moment) + 2 x 4 bytes of indices.
-  EXPECT_EQ(sizeof(LinkHistory), 32u);
-  EXPECT_EQ(sizeof(LinkHistory) + 2 * sizeof(Vec3) + 2 * sizeof(Index), 88u);
+  // docs/model-laws.md: 28 bytes of kind and history (3 doubles, 3 bytes, 4-byte
+  // alignment) + 2 x 24 bytes (shear, moment) + 2 x 4 bytes of indices.
+  EXPECT_EQ(sizeof(LinkHistory), 28u);
+  EXPECT_EQ(sizeof(LinkHistory) + 2 * sizeof(Vec3) + 2 * sizeof(Index), 84u);
 }
 
 }  // namespace

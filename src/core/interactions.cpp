@@ -7,7 +7,6 @@ namespace demcrete {
 void InteractionStore::clear() {
   first.clear();
   second.clear();
-  kind.clear();
   history.clear();
   shear_force.clear();
   moment.clear();
@@ -17,7 +16,6 @@ void InteractionStore::clear() {
 void InteractionStore::reserve(std::size_t n) {
   first.reserve(n);
   second.reserve(n);
-  kind.reserve(n);
   history.reserve(n);
   shear_force.reserve(n);
   moment.reserve(n);
@@ -28,8 +26,8 @@ void InteractionStore::push(Index a, Index b, InteractionKind k, const LinkHisto
   assert(a < b);
   first.push_back(a);
   second.push_back(b);
-  kind.push_back(k);
   history.push_back(h);
+  history.back().kind = k;
   shear_force.push_back(Vec3::Zero());
   moment.push_back(Vec3::Zero());
   normal_force.push_back(0.0);

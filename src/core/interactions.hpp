@@ -13,8 +13,7 @@ namespace demcrete {
 struct InteractionStore {
   // Persistent state (written to checkpoints).
   std::vector<Index> first, second;       // DE indices, first < second
-  std::vector<InteractionKind> kind;
-  std::vector<LinkHistory> history;       // normal-law history and state
+  std::vector<LinkHistory> history;       // kind, normal-law history and state
   std::vector<Vec3> shear_force;          // N, on `second`, in the current tangent plane
   std::vector<Vec3> moment;               // N m, on `second` (links only)
   std::vector<double> normal_force;       // N, SPEC sign (> 0 tension), at the last step
@@ -35,12 +34,13 @@ struct InteractionStore {
   std::size_t size() const { return first.size(); }
   void clear();
   void reserve(std::size_t n);
-  // Appends an interaction with zero history (keep the list sorted: see merge).
+  // Appends an interaction of kind k with history h (h.kind is set to k; keep the
+  // list sorted: see merge).
   void push(Index a, Index b, InteractionKind k, const LinkHistory& h = {});
   void build_adjacency(std::size_t n_particles);
   // Bytes held per interaction by the persistent arrays (for the benchmarks).
   static constexpr std::size_t persistent_bytes_per_interaction() {
-    return 2 * sizeof(Index) + sizeof(InteractionKind) + sizeof(LinkHistory) + 2 * sizeof(Vec3) + sizeof(double);
+    return 2 * sizeof(Index) + sizeof(LinkHistory) + 2 * sizeof(Vec3) + sizeof(double);
   }
 };
 

@@ -18,7 +18,6 @@ void ParticleStore::reserve(std::size_t n) {
   torque.reserve(n);
   radius.reserve(n);
   mass.reserve(n);
-  inertia.reserve(n);
   material.reserve(n);
   fixed.reserve(n);
 }
@@ -34,7 +33,6 @@ Index ParticleStore::add(const Vec3& x, double r, double density, Material m, bo
   torque.push_back(Vec3::Zero());
   radius.push_back(r);
   mass.push_back(mm);
-  inertia.push_back(0.4 * mm * r * r);
   material.push_back(m);
   fixed.push_back(is_fixed ? kFullyFixed : 0);
   return static_cast<Index>(position.size() - 1);

@@ -26,11 +26,13 @@ struct ParticleStore {
   std::vector<Vec3> torque;            // N m
   std::vector<double> radius;          // m
   std::vector<double> mass;            // kg
-  std::vector<double> inertia;         // kg m^2 (2/5 m R^2)
   std::vector<Material> material;
   std::vector<std::uint8_t> fixed;     // 0, kFullyFixed or kAxialPrescribed (above)
 
   std::size_t size() const { return position.size(); }
+  // kg m^2, 2/5 m R^2 of a solid sphere: computed, not stored (8 bytes per DE:
+  // docs/performance.md), with the arithmetic add() always used.
+  double inertia(std::size_t p) const { return 0.4 * mass[p] * radius[p] * radius[p]; }
   void reserve(std::size_t n);
   // Appends a sphere; mass and inertia follow from the density (SPEC 1).
   Index add(const Vec3& x, double radius, double density, Material m, bool fixed,

@@ -60,7 +60,7 @@ void Simulation::initialise() {
   double kinetic = 0.0;
   for (std::size_t p = 0; p < n; ++p)
     kinetic += 0.5 * particles.mass[p] * particles.velocity[p].squaredNorm() +
-               0.5 * particles.inertia[p] * particles.angular_velocity[p].squaredNorm();
+               0.5 * particles.inertia(p) * particles.angular_velocity[p].squaredNorm();
   for (const RigidBody& b : bodies)
     kinetic += 0.5 * b.mass * b.velocity.squaredNorm() +
                0.5 * b.angular_velocity.dot((b.orientation * b.inertia_body.asDiagonal() *
@@ -165,13 +165,12 @@ void Simulation::rebuild_neighbours() {
     return (std::uint64_t(pair_buffer_[c].first) << 32) | pair_buffer_[c].second;
   };
   auto persistent = [&](std::size_t k) {
-    return s.kind[k] != InteractionKind::Contact || (s.history[k].flags & (kWasCohesive | kWasSteel));
+    return s.history[k].kind != InteractionKind::Contact || (s.history[k].flags & (kWasCohesive | kWasSteel));
   };
   std::size_t kept = 0, added = 0;
   auto keep = [&](std::size_t k) {  // kept <= k: a forward copy is safe
     s.first[kept] = s.first[k];
     s.second[kept] = s.second[k];
-    s.kind[kept] = s.kind[k];
     s.history[kept] = s.history[k];
     s.shear_force[kept] = s.shear_force[k];
     s.moment[kept] = s.moment[k];
@@ -219,7 +218,6 @@ void Simulation::rebuild_neighbours() {
   };
   merge_array(s.first, [&](std::size_t c) { return pair_buffer_[c].first; });
   merge_array(s.second, [&](std::size_t c) { return pair_buffer_[c].second; });
-  merge_array(s.kind, [](std::size_t) { return InteractionKind::Contact; });
   merge_array(s.history, [](std::size_t) { return LinkHistory{}; });
   merge_array(s.shear_force, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.moment, [](std::size_t) { return Vec3(Vec3::Zero()); });
@@ -414,7 +412,7 @@ void Simulation::compute_interaction_forces() {
         batch.first[l] = s.first[k];
         batch.second[l] = s.second[k];
         batch.d_init[l] = h.d_init;
-        batch.virgin[l] = l < batch.count && s.kind[k] == InteractionKind::ConcreteLink &&
+        batch.virgin[l] = l < batch.count && s.history[k].kind == InteractionKind::ConcreteLink &&
                           h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
         for (int a = 0; a < 3; ++a) {
           batch.shear_before[a][l] = s.shear_force[k][a];
@@ -450,7 +448,7 @@ void Simulation::compute_interaction_forces() {
           const double distance = q.distance, distance_prev = q.distance_prev, lever_i = q.lever_i;
           const double ri = batch.radius_i[l], rj = q.radius_j;
           LinkHistory& h = s.history[k];
-          InteractionKind kind = s.kind[k];
+          InteractionKind kind = s.history[k].kind;
           double touch = 0.0;
           if (kind == InteractionKind::Contact) {
             touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0);
@@ -530,7 +528,7 @@ void Simulation::compute_interaction_forces() {
               // Rupture: the energy the link held is released, and the pair becomes a
               // frictional contact (SPEC 3.1, 3.2, 3.4) from this step on.
               dissipated[2] += normal_dissipated;
-              s.kind[k] = kind = InteractionKind::Contact;
+              h.kind = kind = InteractionKind::Contact;
               dissipated[2] += 0.5 * moment.squaredNorm() * inverse_kr;
               moment.setZero();
               touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
@@ -670,7 +668,7 @@ void Simulation::gather_forces() {
         if (i >= begin) continue;  // first in the same block: the force loop has added it
         const double normal_force = s.normal_force[k];
         // A contact without force (separated) holds no shear either: nothing to add.
-        if (normal_force == 0.0 && s.kind[k] == InteractionKind::Contact) continue;
+        if (normal_force == 0.0 && s.history[k].kind == InteractionKind::Contact) continue;
         const PairFrame frame = pair_frame(P.position[i], xj);
         const double lever_j = 0.5 * (frame.distance - P.radius[i] + rj);
         const Vec3& shear = s.shear_force[k];
@@ -725,7 +723,7 @@ void Simulation::integrate() {
   Partial& part = partial[block];
   auto& acc = part.acc;
   for (std::size_t p = begin; p < end; ++p) {
-    const double m = P.mass[p], inertia = P.inertia[p];
+    const double m = P.mass[p], inertia = P.inertia(p);
     if (P.fixed[p] == kFullyFixed) {
       // Prescribed motion: the work the boundary does on the system is minus the
       // power of the forces the system exerts on it.
@@ -840,7 +838,7 @@ double Simulation::compute_elastic_energy() const {
     const double ri = P.radius[i], rj = P.radius[j];
     const double distance = (P.position[j] - P.position[i]).norm();
     const LinkHistory& h = s.history[k];
-    switch (s.kind[k]) {
+    switch (s.history[k].kind) {
       case InteractionKind::Contact: {
         const double overlap = contact_distance(h, ri, rj, plastic_closure_of(k)) - distance;
         if (overlap <= 0.0) return;
@@ -905,7 +903,7 @@ double Simulation::estimate_critical_dt() const {
   const double stiffest = params.concrete.law == ConcreteLaw::Hardening ? std::max(1.0, 1.0 / params.concrete.zeta2) : 1.0;
   std::vector<double> lambda_translation(n, 0.0), lambda_rotation(n, 0.0);
   auto add_pair = [&](Index i, Index j, double kn, double ks, double kr) {
-    const double mi = P.mass[i], mj = P.mass[j], Ii = P.inertia[i], Ij = P.inertia[j];
+    const double mi = P.mass[i], mj = P.mass[j], Ii = P.inertia(i), Ij = P.inertia(j);
     const double ri = P.radius[i], rj = P.radius[j];
     const double k = std::max(kn, ks);
     lambda_translation[i] += k / mi + k / std::sqrt(mi * mj) + ks * ri / std::sqrt(mi * Ii) + ks * rj / std::sqrt(mi * Ij);
@@ -916,7 +914,7 @@ double Simulation::estimate_critical_dt() const {
   for (std::size_t k = 0; k < interactions.size(); ++k) {
     const Index i = interactions.first[k], j = interactions.second[k];
     const double d_init = interactions.history[k].d_init;
-    switch (interactions.kind[k]) {
+    switch (interactions.history[k].kind) {
       case InteractionKind::Contact:
         add_pair(i, j, contact_kn(i, j), ks_over_kn * contact_kn(i, j), 0.0);
         break;
@@ -936,7 +934,7 @@ double Simulation::estimate_critical_dt() const {
   for (std::size_t p = 0; p < n; ++p) {
     const double kn = params.concrete.young_pa * P.radius[p];
     const double ks = ks_over_kn * kn;
-    const double m = P.mass[p], I = P.inertia[p], r = P.radius[p];
+    const double m = P.mass[p], I = P.inertia(p), r = P.radius[p];
     // One contact with a DE of the same size (for DEs with no neighbour yet), and
     // the wall and body contacts (K_n = E R, immovable partner).
     const double own_t = 2.0 * std::max(kn, ks) / m + 2.0 * ks * r / std::sqrt(m * I);

@@ -183,7 +183,7 @@ void write_links_vtu(const std::string& path, const Simulation& sim) {
     lines.push_back(s.second[k]);
     state.values.push_back(static_cast<double>(s.history[k].state));
     force.values.push_back(s.normal_force.empty() ? 0.0 : s.normal_force[k]);
-    kind.values.push_back(static_cast<double>(s.kind[k]));
+    kind.values.push_back(static_cast<double>(s.history[k].kind));
   }
   if (lines.empty()) {
     // No links: an empty grid is still a valid file.

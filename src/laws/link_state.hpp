@@ -35,8 +35,12 @@ enum LinkFlag : std::uint8_t {
   kWasSteel = 1u << 3,      // created as a rebar link at t = 0
 };
 
-// History of the normal law of one link. For frictional contacts only
-// `state`/`flags` matter (a broken link keeps state Broken and its flags).
+// History of the normal law of one interaction, and its kind. For frictional
+// contacts only `state`/`flags` matter (a broken link keeps state Broken and its
+// flags). Packed to 4-byte alignment: 28 bytes instead of 32 (the store holds
+// one per interaction; docs/performance.md). x86-64 loads a double at any
+// address, and every access goes through the struct, so the compiler knows.
+#pragma pack(push, 4)
 struct LinkHistory {
   double d_init = 0.0;        // m, centre distance at creation (SPEC 3)
   double max_closure = 0.0;   // m, concrete: delta_max, the largest closure reached past delta_1 (0: never)
@@ -44,6 +48,9 @@ struct LinkHistory {
   double max_opening = 0.0;   // m, concrete: largest opening w reached past w_t (0: never)
   LinkState state = LinkState::Elastic;
   std::uint8_t flags = 0;
+  InteractionKind kind = InteractionKind::Contact;  // what law the interaction follows
 };
+#pragma pack(pop)
+static_assert(sizeof(LinkHistory) == 28, "LinkHistory is 3 doubles and 3 bytes, 4-byte aligned");
 
 }  // namespace demcrete
