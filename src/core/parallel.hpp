@@ -67,6 +67,45 @@ void for_blocks_balanced(std::size_t n, std::size_t block, const std::vector<Off
   }
 }
 
+// As for_blocks_balanced, with the work of block b taken as cost[b], the seconds
+// it took the last time (cost is updated here). The threads then take runs of
+// blocks of about equal measured time, which follows where an impact makes the
+// law expensive (contacts, damaged links). Only which thread runs a block
+// depends on the timings, never what a block computes: results stay the same
+// with any thread count. A cost of the wrong size (first call, new DE count) is
+// started from the work prefix.
+template <class Offset, class Fn>
+void for_blocks_timed(std::size_t n, std::size_t block, const std::vector<Offset>& work_prefix,
+                      std::vector<double>& cost, Fn&& fn) {
+  const std::size_t nb = block_count(n, block);
+  if (cost.size() != nb) {
+    cost.resize(nb);
+    for (std::size_t b = 0; b < nb; ++b) {
+      const std::size_t lo = b * block, hi = std::min(n, lo + block);
+      cost[b] = static_cast<double>(work_prefix[hi] - work_prefix[lo] + (hi - lo));
+    }
+  }
+  std::vector<double> before(nb + 1, 0.0);  // cumulative cost before block b
+  for (std::size_t b = 0; b < nb; ++b) before[b + 1] = before[b] + cost[b];
+#pragma omp parallel
+  {
+    const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
+    // First block whose cumulative cost reaches thread t's share (t = threads: nb).
+    auto first_block = [&](int t) -> std::size_t {
+      if (t >= threads) return nb;
+      const double target = before[nb] * t / threads;
+      return static_cast<std::size_t>(std::lower_bound(before.begin(), before.begin() + nb, target) - before.begin());
+    };
+    const std::size_t last = first_block(thread + 1);
+    for (std::size_t b = first_block(thread); b < last; ++b) {
+      const double start = omp_get_wtime();
+      const std::size_t begin = b * block;
+      fn(begin, std::min(n, begin + block), b);
+      cost[b] = std::max(omp_get_wtime() - start, 1e-9);
+    }
+  }
+}
+
 template <class Fn>
 void for_blocks(std::size_t n, Fn&& fn) {
   for_blocks(n, kBlock, std::forward<Fn>(fn));

@@ -380,9 +380,10 @@ void Simulation::compute_interaction_forces() {
   kernel.inverse_ks_over_kn = inverse_ks_over_kn;
   kernel.inverse_beta = inverse_beta;
   std::vector<std::array<double, 4>> partial(block_count(n, kForceBlock));
-  // Threads take runs of blocks of equal interaction counts (first-role links are
-  // fewer at the high-index end of a lattice-ordered block).
-  for_blocks_balanced(n, kForceBlock, s.first_offset, [&](std::size_t begin, std::size_t end, std::size_t block) {
+  // Threads take runs of blocks of about equal time at the last step (at the
+  // first, of equal interaction counts).
+  for_blocks_timed(n, kForceBlock, s.first_offset, force_block_seconds_,
+                   [&](std::size_t begin, std::size_t end, std::size_t block) {
     std::array<double, 4> dissipated{};  // friction, plastic, rupture, stored
     // Each DE's sum over the interactions of which it is `first`, and over those of
     // which it is `second` whose `first` is in the block too; gather_forces adds
@@ -656,8 +657,10 @@ void Simulation::gather_forces() {
   // whatever the thread count.
   const InteractionStore& s = interactions;
   ParticleStore& P = particles;
-  // Threads take runs of blocks of equal second-role counts.
-  for_blocks_balanced(P.size(), kForceBlock, s.second_offset, [&](std::size_t begin, std::size_t end, std::size_t) {
+  // Threads take runs of blocks of about equal time at the last step (at the
+  // first, of equal second-role counts).
+  for_blocks_timed(P.size(), kForceBlock, s.second_offset, gather_block_seconds_,
+                   [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t p = begin; p < end; ++p) {
       Vec3 force = P.force[p], torque = P.torque[p];
       const Vec3 xj = P.position[p];

@@ -97,6 +97,9 @@ class Simulation {
   // delta_p of interaction k (0 unless it is or was a hardened concrete link).
   double plastic_closure_of(std::size_t k) const;
 
+  // Seconds each block of the force loop and of the gather took at the last
+  // step: how the next step shares the blocks between threads (never what they compute).
+  std::vector<double> force_block_seconds_, gather_block_seconds_;
   double skin_ = 0.0;
   double tan_friction_ = 0.0;  // tan(phi) of concrete
   std::vector<Vec3> body_position_at_build_;
