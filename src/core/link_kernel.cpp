@@ -97,7 +97,8 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
     b.radius_i[l] = ri;
     b.radius_j[l] = rj;
 
-    // The virgin elastic link (virgin_elastic_link_step's arithmetic).
+    // A virgin elastic link: concrete_link_constants, concrete_normal_force and
+    // concrete_shear_moment on AB/AE.
     const double opening = distance - b.d_init[l], opening_prev = distance_prev - b.d_init[l];
     const double mean_radius = 0.5 * (ri + rj);
     const double section = half_pi * (ri * ri + rj * rj);
@@ -105,7 +106,7 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
     const double inverse_kn = 1.0 / kn;
     const double yield_force = m.sigma_c1_pa * section;
     // Bitwise & rather than &&: no branch in the loop.
-    bool ok = b.virgin[l] != 0;
+    bool ok = b.lane[l] == kVirginLink;
     ok &= !(-opening > yield_force * inverse_kn * compression_bound);  // onto BC
     ok &= !(opening > m.tension_ratio * yield_force * inverse_kn);  // past w_t
     const double force = kn * (opening + 0.0);
@@ -150,23 +151,75 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
     const double normal_work = 0.5 * (force_prev + force) * (opening - opening_prev);
     const double normal_dissipated = normal_work - (stored_after - stored_before);
     b.plastic[l] = normal_dissipated + moment_dissipated;
-    b.stored[l] = stored_after + 0.5 * (st0 * st0 + st1 * st1 + st2 * st2) * inverse_ks +
-                  0.5 * (mt0 * mt0 + mt1 * mt1 + mt2 * mt2) * inverse_kr;
+    const double link_stored = stored_after + 0.5 * (st0 * st0 + st1 * st1 + st2 * st2) * inverse_ks +
+                               0.5 * (mt0 * mt0 + mt1 * mt1 + mt2 * mt2) * inverse_kr;
+
+    // A frictional contact (frictional_contact, laws/contact_law.hpp), with
+    // K_n = E R_avg as contact_kn computes it; its moment stays as stored.
+    const double contact_kn = b.contact_young[l] * 0.5 * (ri + rj);
+    const double contact_ks = m.ks_over_kn * contact_kn;
+    const bool contact_stiff = contact_ks > 0.0;
+    const double overlap = b.touch[l] - distance;
+    const double contact_force = -contact_kn * overlap;
+    const double friction_limit = -contact_force * m.tan_friction;
+    const double friction_limit2 = friction_limit * friction_limit;
+    const double shear_before2 = s0 * s0 + s1 * s1 + s2 * s2;
+    const bool slips_before = shear_before2 > friction_limit2;
+    const double release = slips_before & contact_stiff
+                               ? 0.5 * (shear_before2 - friction_limit2) / (contact_stiff ? contact_ks : 1.0)
+                               : 0.0;
+    const double shrink = slips_before ? friction_limit / std::sqrt(slips_before ? shear_before2 : 1.0) : 1.0;
+    double sc0 = slips_before ? s0 * shrink : s0;
+    double sc1 = slips_before ? s1 * shrink : s1;
+    double sc2 = slips_before ? s2 * shrink : s2;
+    sc0 -= contact_ks * ti0;
+    sc1 -= contact_ks * ti1;
+    sc2 -= contact_ks * ti2;
+    const double contact_shear = std::sqrt(sc0 * sc0 + sc1 * sc1 + sc2 * sc2);
+    const bool slides = contact_shear > friction_limit;
+    const double slide = slides & contact_stiff
+                             ? friction_limit * (contact_shear - friction_limit) / (contact_stiff ? contact_ks : 1.0)
+                             : 0.0;
+    const double cut = slides ? friction_limit / (slides ? contact_shear : 1.0) : 1.0;
+    sc0 = slides ? sc0 * cut : sc0;
+    sc1 = slides ? sc1 * cut : sc1;
+    sc2 = slides ? sc2 * cut : sc2;
+    const double contact_dissipated = 0.0 + release + slide;
+    const double contact_stored =
+        0.5 * contact_kn * overlap * overlap +
+        (contact_stiff ? 0.5 * (sc0 * sc0 + sc1 * sc1 + sc2 * sc2) / (contact_stiff ? contact_ks : 1.0) : 0.0);
+    // Apart: the stored (unturned) shear slips away, 1/2 |F_s|^2 / K_s.
+    const double stored_shear2 = b.shear_before[0][l] * b.shear_before[0][l] +
+                                 b.shear_before[1][l] * b.shear_before[1][l] +
+                                 b.shear_before[2][l] * b.shear_before[2][l];
+    const bool released = (stored_shear2 > 0.0) & (m.ks_over_kn > 0.0);
+    const double apart_dissipated =
+        released ? 0.5 * stored_shear2 / (released ? m.ks_over_kn * contact_kn : 1.0) : 0.0;
+
+    const bool contact = b.lane[l] == kSimpleContact;
+    const bool apart = distance >= b.touch[l];
+    b.fast[l] = contact ? (apart ? kSeparatedContact : kSimpleContact) : (ok ? kVirginLink : kGeneralLane);
+    b.friction[l] = apart ? apart_dissipated : contact_dissipated;
+    b.stored[l] = contact ? contact_stored : link_stored;
+    const double f_n = contact ? contact_force : force;
+    // The lane's shear and moment after the step (g, q) and its normal force.
+    const double g0 = contact ? sc0 : st0, g1 = contact ? sc1 : st1, g2 = contact ? sc2 : st2;
+    const double q0 = contact ? b.moment_before[0][l] : mt0, q1 = contact ? b.moment_before[1][l] : mt1,
+                 q2 = contact ? b.moment_before[2][l] : mt2;
     // Forces: on j, -F n + F_s; torques -(a_i n x F_s + M) on i, M - a_j n x F_s on j.
-    const double c0 = n1 * st2 - n2 * st1, c1 = n2 * st0 - n0 * st2, c2 = n0 * st1 - n1 * st0;
-    b.force_on_second[0][l] = -force * n0 + st0;
-    b.force_on_second[1][l] = -force * n1 + st1;
-    b.force_on_second[2][l] = -force * n2 + st2;
-    b.torque_on_first[0][l] = -(lever_i * c0 + mt0);
-    b.torque_on_first[1][l] = -(lever_i * c1 + mt1);
-    b.torque_on_first[2][l] = -(lever_i * c2 + mt2);
-    b.torque_on_second[0][l] = mt0 - lever_j * c0;
-    b.torque_on_second[1][l] = mt1 - lever_j * c1;
-    b.torque_on_second[2][l] = mt2 - lever_j * c2;
-    b.fast[l] = ok ? 1 : 0;
-    b.shear_after[0][l] = st0, b.shear_after[1][l] = st1, b.shear_after[2][l] = st2;
-    b.moment_after[0][l] = mt0, b.moment_after[1][l] = mt1, b.moment_after[2][l] = mt2;
-    b.normal_force_after[l] = force;
+    const double c0 = n1 * g2 - n2 * g1, c1 = n2 * g0 - n0 * g2, c2 = n0 * g1 - n1 * g0;
+    b.force_on_second[0][l] = -f_n * n0 + g0;
+    b.force_on_second[1][l] = -f_n * n1 + g1;
+    b.force_on_second[2][l] = -f_n * n2 + g2;
+    b.torque_on_first[0][l] = -(lever_i * c0 + q0);
+    b.torque_on_first[1][l] = -(lever_i * c1 + q1);
+    b.torque_on_first[2][l] = -(lever_i * c2 + q2);
+    b.torque_on_second[0][l] = q0 - lever_j * c0;
+    b.torque_on_second[1][l] = q1 - lever_j * c1;
+    b.torque_on_second[2][l] = q2 - lever_j * c2;
+    b.shear_after[0][l] = g0, b.shear_after[1][l] = g1, b.shear_after[2][l] = g2;
+    b.moment_after[0][l] = q0, b.moment_after[1][l] = q1, b.moment_after[2][l] = q2;
+    b.normal_force_after[l] = f_n;
   }
 }
 

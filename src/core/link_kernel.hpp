@@ -11,9 +11,14 @@
 // order, and floating-point contraction is off (CMakeLists.txt): every variant
 // computes the same bits as the scalar functions.
 //
-// What leaves that branch (a contact, a rebar link, a link past delta1 or w_t,
-// a link that slides) is marked `fast = 0`, and the caller's general path takes
-// it from the kinematics.
+// The kernel also takes the frictional contacts whose zero-force distance the
+// caller could give (all but the broken links that had been compacted):
+// frictional_contact (laws/contact_law.hpp) when they touch, and the force
+// loop's separated case when they do not, with the same arithmetic.
+//
+// What leaves these branches (a rebar link, a link past delta1 or w_t, a link
+// that slides, a link with a history) is marked `fast = kGeneralLane`, and the
+// caller's general path takes it from the kinematics.
 #pragma once
 #include <cstdint>
 
@@ -23,6 +28,15 @@
 namespace demcrete {
 
 inline constexpr int kLinkBatch = 16;
+
+// LinkBatch::lane, what the caller knows of an interaction before the step:
+inline constexpr std::int32_t kGeneralLane = 0;    // the general law
+inline constexpr std::int32_t kVirginLink = 1;     // a concrete link, Elastic, never past delta1 or w_t
+inline constexpr std::int32_t kSimpleContact = 2;  // a contact, with `touch` and `contact_young` given
+// LinkBatch::fast, what the kernel did: kGeneralLane (nothing), kVirginLink
+// (the link stayed on AB/AE inside its limit), kSimpleContact (a contact that
+// touches), or
+inline constexpr std::int32_t kSeparatedContact = 3;  // a contact apart: no force, its shear released
 
 // The kernel reads and writes arrays of Vec3 as xyz triples of doubles.
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
@@ -51,7 +65,9 @@ struct LinkBatch {
   Index first[kLinkBatch];          // DE i
   Index second[kLinkBatch];         // DE j
   double d_init[kLinkBatch];        // m (unused for a contact)
-  std::int32_t virgin[kLinkBatch];  // 1: a concrete link, Elastic, never past delta1 or w_t
+  std::int32_t lane[kLinkBatch];     // kGeneralLane, kVirginLink or kSimpleContact
+  double touch[kLinkBatch];          // m, kSimpleContact: the contact's zero-force distance
+  double contact_young[kLinkBatch];  // Pa, kSimpleContact: E of its K_n = E R_avg
   double shear_before[3][kLinkBatch];   // N, stored shear force
   double moment_before[3][kLinkBatch];  // N m, stored moment
   double normal_force_before[kLinkBatch];  // N, at the last step
@@ -64,7 +80,7 @@ struct LinkBatch {
   double distance[kLinkBatch], distance_prev[kLinkBatch];  // m
   double lever_i[kLinkBatch], lever_j[kLinkBatch];         // m, contact point from i and from j
   double radius_i[kLinkBatch], radius_j[kLinkBatch];       // m
-  // Results of the lanes with fast = 1 (the others: unspecified).
+  // Results of the lanes with fast != kGeneralLane (the others: unspecified).
   std::int32_t fast[kLinkBatch];
   double shear_after[3][kLinkBatch];      // N, the new stored shear
   double moment_after[3][kLinkBatch];     // N m, the new stored moment
@@ -72,8 +88,9 @@ struct LinkBatch {
   double force_on_second[3][kLinkBatch];  // N, -F n + F_s (the first DE gets minus this)
   double torque_on_first[3][kLinkBatch];  // N m, -(a_i n x F_s + M)
   double torque_on_second[3][kLinkBatch];  // N m, M - a_j n x F_s
-  double plastic[kLinkBatch];              // J, dissipated this step (normal round-off + moment slip)
-  double stored[kLinkBatch];               // J, elastic energy at this step's positions
+  double plastic[kLinkBatch];   // J, link: dissipated this step (normal round-off + moment slip)
+  double friction[kLinkBatch];  // J, contact: dissipated by sliding (or released: apart) this step
+  double stored[kLinkBatch];    // J, elastic energy at this step's positions
 };
 
 void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b);

@@ -29,51 +29,15 @@ void for_blocks(std::size_t n, std::size_t block, Fn&& fn) {
   }
 }
 
-// As for_blocks, but the blocks are handed to the threads in contiguous runs of
-// about equal total work: item i costs (work_prefix[i+1] - work_prefix[i]) + 1,
-// work_prefix of size n + 1 and non-decreasing (e.g. a CSR offset array: the
-// interactions of each DE). The blocks themselves are the same fixed blocks, and
-// which thread runs a block does not change what it computes, so results do not
-// depend on the thread count.
-template <class Offset, class Fn>
-void for_blocks_balanced(std::size_t n, std::size_t block, const std::vector<Offset>& work_prefix, Fn&& fn) {
-  const std::size_t nb = block_count(n, block);
-  // Cumulative work before block b; strictly increasing in b (each item costs >= 1).
-  auto work_before = [&](std::size_t b) {
-    const std::size_t i = std::min(n, b * block);
-    return static_cast<std::uint64_t>(work_prefix[i]) + i;
-  };
-  const std::uint64_t total = work_before(nb);
-#pragma omp parallel
-  {
-    const auto threads = static_cast<std::uint64_t>(omp_get_num_threads());
-    const auto thread = static_cast<std::uint64_t>(omp_get_thread_num());
-    // First block whose cumulative work reaches thread t's share: t = 0 gives 0,
-    // t = threads gives nb, so every block goes to exactly one thread.
-    auto first_block = [&](std::uint64_t t) {
-      const std::uint64_t target = total * t / threads;
-      std::size_t lo = 0, hi = nb;
-      while (lo < hi) {
-        const std::size_t mid = (lo + hi) / 2;
-        if (work_before(mid) >= target) hi = mid; else lo = mid + 1;
-      }
-      return lo;
-    };
-    const std::size_t last = first_block(thread + 1);
-    for (std::size_t b = first_block(thread); b < last; ++b) {
-      const std::size_t begin = b * block;
-      fn(begin, std::min(n, begin + block), b);
-    }
-  }
-}
-
-// As for_blocks_balanced, with the work of block b taken as cost[b], the seconds
-// it took the last time (cost is updated here). The threads then take runs of
-// blocks of about equal measured time, which follows where an impact makes the
-// law expensive (contacts, damaged links). Only which thread runs a block
-// depends on the timings, never what a block computes: results stay the same
-// with any thread count. A cost of the wrong size (first call, new DE count) is
-// started from the work prefix.
+// As for_blocks, but each thread takes one contiguous run of blocks of about
+// equal cost, cost[b] being the seconds block b took the last time (updated
+// here): the runs follow where an impact makes the law expensive (contacts,
+// damaged links). Only which thread runs a block depends on the timings, never
+// what a block computes, so results do not depend on the thread count. A cost
+// of the wrong size (first call, new DE count) starts from the work of the
+// items: item i costs (work_prefix[i+1] - work_prefix[i]) + 1, work_prefix of
+// size n + 1 and non-decreasing (e.g. a CSR offset array: the interactions of
+// each DE).
 template <class Offset, class Fn>
 void for_blocks_timed(std::size_t n, std::size_t block, const std::vector<Offset>& work_prefix,
                       std::vector<double>& cost, Fn&& fn) {

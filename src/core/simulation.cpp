@@ -34,11 +34,14 @@ inline void rotate_with_frame(Vec3& v, const Vec3& phi) {
 
 }  // namespace
 
-double Simulation::contact_kn(Index p, Index q) const {
+double Simulation::contact_young(Index p, Index q) const {
   // SPEC 3.4: K_n = E * R_avg with the concrete's E; two steel DEs use the steel's.
   const bool both_steel = particles.material[p] == Material::Steel && particles.material[q] == Material::Steel;
-  const double young = both_steel ? params.steel.young_pa : params.concrete.young_pa;
-  return young * 0.5 * (particles.radius[p] + particles.radius[q]);
+  return both_steel ? params.steel.young_pa : params.concrete.young_pa;
+}
+
+double Simulation::contact_kn(Index p, Index q) const {
+  return contact_young(p, q) * 0.5 * (particles.radius[p] + particles.radius[q]);
 }
 
 void Simulation::initialise() {
@@ -397,7 +400,8 @@ void Simulation::compute_interaction_forces() {
     // The block's interactions, in store order (by first DE, then second), in
     // batches: the vectorised kernel (core/link_kernel.cpp) computes the
     // kinematics of every interaction of the batch, and the whole step of the
-    // virgin elastic links; the general path below takes the others. Every sum
+    // virgin elastic links and of the frictional contacts whose zero-force
+    // distance is known here; the general path below takes the others. Every sum
     // is then taken in increasing interaction order, as in one scalar pass: a
     // DE's sum gets its `second` terms from the DEs before it in the block, then
     // its own `first` terms.
@@ -413,8 +417,21 @@ void Simulation::compute_interaction_forces() {
         batch.first[l] = s.first[k];
         batch.second[l] = s.second[k];
         batch.d_init[l] = h.d_init;
-        batch.virgin[l] = l < batch.count && s.history[k].kind == InteractionKind::ConcreteLink &&
-                          h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
+        batch.lane[l] = kGeneralLane;
+        batch.touch[l] = 0.0;  // (unused unless kSimpleContact)
+        batch.contact_young[l] = 1.0;
+        if (l < batch.count) {
+          if (h.kind == InteractionKind::ConcreteLink && h.state == LinkState::Elastic && h.max_closure == 0.0 &&
+              h.max_opening == 0.0) {
+            batch.lane[l] = kVirginLink;
+          } else if (h.kind == InteractionKind::Contact && !((h.flags & kWasCohesive) && h.max_closure > 0.0)) {
+            // A broken link that was compacted needs its plastic closure: general path.
+            const Index i = batch.first[l], j = batch.second[l];
+            batch.lane[l] = kSimpleContact;
+            batch.touch[l] = contact_distance(h, P.radius[i], P.radius[j], 0.0);
+            batch.contact_young[l] = contact_young(i, j);
+          }
+        }
         for (int a = 0; a < 3; ++a) {
           batch.shear_before[a][l] = s.shear_force[k][a];
           batch.moment_before[a][l] = s.moment[k][a];
@@ -427,16 +444,28 @@ void Simulation::compute_interaction_forces() {
         const Index i = s.first[k], j = s.second[k];
         Vec3& force_on_first = block_force[i - begin];
         Vec3& torque_on_first = block_torque[i - begin];
-        if (batch.fast[l]) {
+        const std::int32_t fast = batch.fast[l];
+        if (fast == kSeparatedContact) {
+          // As the general path's separated contact below: the shear slips away.
+          dissipated[0] += batch.friction[l];
+          s.shear_force[k].setZero();
+          s.moment[k].setZero();
+          s.normal_force[k] = 0.0;
+          continue;
+        }
+        if (fast != kGeneralLane) {
           const Vec3 f(batch.force_on_second[0][l], batch.force_on_second[1][l], batch.force_on_second[2][l]);
+          const double normal_force = batch.normal_force_after[l];
           s.shear_force[k] = Vec3(batch.shear_after[0][l], batch.shear_after[1][l], batch.shear_after[2][l]);
           s.moment[k] = Vec3(batch.moment_after[0][l], batch.moment_after[1][l], batch.moment_after[2][l]);
-          s.normal_force[k] = batch.normal_force_after[l];
-          dissipated[1] += batch.plastic[l];
+          s.normal_force[k] = normal_force;
+          if (fast == kVirginLink) dissipated[1] += batch.plastic[l];
+          else dissipated[0] += batch.friction[l];
           dissipated[3] += batch.stored[l];
           force_on_first -= f;
           torque_on_first += Vec3(batch.torque_on_first[0][l], batch.torque_on_first[1][l], batch.torque_on_first[2][l]);
-          if (j < end) {
+          // (A contact without force gives j nothing, as in the general path.)
+          if (j < end && !(fast == kSimpleContact && normal_force == 0.0)) {
             block_force[j - begin] += f;
             block_torque[j - begin] +=
                 Vec3(batch.torque_on_second[0][l], batch.torque_on_second[1][l], batch.torque_on_second[2][l]);

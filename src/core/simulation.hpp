@@ -92,8 +92,9 @@ class Simulation {
   void create_cohesive_links();
   double estimate_critical_dt() const;
 
-  // Stiffness of a frictional contact between DEs p and q (SPEC 3.4).
+  // Stiffness of a frictional contact between DEs p and q (SPEC 3.4), and the E it uses.
   double contact_kn(Index p, Index q) const;
+  double contact_young(Index p, Index q) const;
   // delta_p of interaction k (0 unless it is or was a hardened concrete link).
   double plastic_closure_of(std::size_t k) const;
 
