@@ -105,7 +105,7 @@ struct SimulationParams {          // [simulation]
   bool cohesive = false;           // create cohesive links at t = 0
   std::int64_t series_every = 0;   // steps between series rows (0: about 500 rows)
   std::int64_t vtk_every = 0;      // steps between VTK snapshots (0: about 20 snapshots; <0 none)
-  double skin_m = 0.0;             // Verlet skin (0: 0.1 * smallest radius)
+  double skin_m = 0.0;             // Verlet skin (0: the smallest radius; docs/model.md)
 };
 
 struct ParticlesParams {           // [particles]

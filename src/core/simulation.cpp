@@ -20,20 +20,6 @@ double EnergySnapshot::balance_error() const {
   return (now - work - initial_total) / scale;
 }
 
-namespace {
-
-// Small rotation of a history vector with the interaction frame, by the
-// rotation vector phi = n_prev x n + twist n (the normal turned from n_prev to n,
-// and the pair spun about n by twist, rad); the length is kept.
-inline void rotate_with_frame(Vec3& v, const Vec3& phi) {
-  const double magnitude2 = v.squaredNorm();
-  if (magnitude2 == 0.0) return;
-  v += phi.cross(v);
-  v *= std::sqrt(magnitude2 / v.squaredNorm());  // a rotation keeps the length (and the stored energy)
-}
-
-}  // namespace
-
 double Simulation::contact_young(Index p, Index q) const {
   // SPEC 3.4: K_n = E * R_avg with the concrete's E; two steel DEs use the steel's.
   const bool both_steel = particles.material[p] == Material::Steel && particles.material[q] == Material::Steel;
@@ -52,10 +38,13 @@ void Simulation::initialise() {
 
   double r_min = 1e300;
   for (double r : particles.radius) r_min = std::min(r_min, r);
-  // Default skin 0.3 R_min: measured on the reference impact (docs/model.md).
-  skin_ = params.simulation.skin_m > 0.0 ? params.simulation.skin_m : 0.3 * (n > 0 ? r_min : 1.0);
+  // Default skin 1.0 R_min: measured on the reference impact (docs/model.md).
+  const double length = n > 0 ? r_min : 1.0;
+  skin_ = params.simulation.skin_m > 0.0 ? params.simulation.skin_m : 1.0 * length;
   rebuild_neighbours();
-  dt_critical = estimate_critical_dt();
+  // The time step counts as contacts the pairs within 0.3 R_min of touching,
+  // whatever the skin, so that the skin changes nothing in a run.
+  dt_critical = estimate_critical_dt(0.3 * length);
   dt = params.simulation.dt_safety * dt_critical;
 
   // Leapfrog stores velocities at t - dt/2; the given initial velocities are
@@ -478,7 +467,7 @@ void Simulation::compute_interaction_forces() {
           const double distance = q.distance, distance_prev = q.distance_prev, lever_i = q.lever_i;
           const double ri = batch.radius_i[l], rj = q.radius_j;
           LinkHistory& h = s.history[k];
-          InteractionKind kind = s.history[k].kind;
+          InteractionKind kind = h.kind;
           double touch = 0.0;
           if (kind == InteractionKind::Contact) {
             touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0);
@@ -923,11 +912,12 @@ EnergySnapshot Simulation::energy_snapshot() const {
   return e;
 }
 
-double Simulation::estimate_critical_dt() const {
+double Simulation::estimate_critical_dt(double contact_margin) const {
   // Gershgorin bound on the largest eigenvalue of M^-1/2 K M^-1/2 (translation
   // and rotation), with every link at its stiffest state (SPEC 2), every current
-  // neighbour pair as a contact, and at least one contact per DE with a DE of its
-  // own size. Leapfrog is stable for dt < 2 / sqrt(lambda_max).
+  // neighbour pair within contact_margin of touching as a contact, and at least
+  // one contact per DE with a DE of its own size. Leapfrog is stable for
+  // dt < 2 / sqrt(lambda_max).
   const ParticleStore& P = particles;
   const std::size_t n = P.size();
   if (n == 0) return 1.0;
@@ -948,6 +938,7 @@ double Simulation::estimate_critical_dt() const {
     const double d_init = interactions.history[k].d_init;
     switch (interactions.history[k].kind) {
       case InteractionKind::Contact:
+        if ((P.position[j] - P.position[i]).norm() >= P.radius[i] + P.radius[j] + contact_margin) break;
         add_pair(i, j, contact_kn(i, j), ks_over_kn * contact_kn(i, j), 0.0);
         break;
       case InteractionKind::ConcreteLink: {

@@ -90,7 +90,8 @@ class Simulation {
   void gather_forces();
   void integrate();
   void create_cohesive_links();
-  double estimate_critical_dt() const;
+  // contact_margin (m): the non-linked pairs counted as contacts are those within it of touching.
+  double estimate_critical_dt(double contact_margin) const;
 
   // Stiffness of a frictional contact between DEs p and q (SPEC 3.4), and the E it uses.
   double contact_kn(Index p, Index q) const;
