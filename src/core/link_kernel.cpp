@@ -24,6 +24,7 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
   // The brittle law has no BC: its compression is unbounded (x 1 keeps the bits).
   const double compression_bound = m.brittle ? std::numeric_limits<double>::infinity() : 1.0;
 
+  // (3 i in 32 bits: fewer than 1.4e9 DEs, which would take over 1 TB of memory.)
 #pragma omp simd
   for (int l = 0; l < kLinkBatch; ++l) {
     const Index i = b.first[l], j = b.second[l];
