@@ -13,6 +13,7 @@
 #include "core/link_kernel.hpp"
 #include "core/parallel.hpp"
 #include "laws/contact_law.hpp"
+#include "laws/steel_law.hpp"
 
 namespace demcrete {
 namespace {
@@ -201,6 +202,101 @@ TEST(LinkKernel, ContactLanesMatchFrictionalContactBitForBit) {
         EXPECT_EQ(b.torque_on_second[a][l], tj[a]);
       }
     }
+  }
+}
+
+// Every lane a rebar link that has never yielded (SteelParams defaults).
+void make_rebar(KernelCase& k, double force_before) {
+  k.context.steel = SteelParams{};
+  k.batch.has_rebar = true;
+  for (int l = 0; l < kLinkBatch; ++l) {
+    k.batch.lane[l] = kElasticRebar;
+    k.batch.normal_force_before[l] = force_before;
+  }
+}
+
+TEST(LinkKernel, ElasticRebarLanesMatchTheSteelLawBitForBit) {
+  KernelCase k(-1e-5, 1.0, 7);
+  make_rebar(k, -150.0);
+  link_batch_kernel(k.context, k.batch);
+  const SteelParams steel;
+  for (int l = 0; l < kLinkBatch; ++l) {
+    const LinkBatch& b = k.batch;
+    ASSERT_EQ(b.fast[l], kElasticRebar) << "lane " << l;
+    const double ri = k.r[0], rj = k.r[l + 1];
+    const SteelLinkConstants c = steel_link_constants(ri, rj, b.d_init[l], steel);
+    LinkHistory h;
+    h.kind = InteractionKind::SteelLink;
+    const LinkHistory before = h;
+    const double u = b.distance[l] - b.d_init[l], u_prev = b.distance_prev[l] - b.d_init[l];
+    const double stored_before = steel_stored_energy(c, before, u_prev);
+    const double force = steel_normal_force(c, h, u);
+    EXPECT_EQ(h.state, LinkState::Elastic);
+    // By hand: F = E_s R_avg u, below the yield force sigma_y pi min(R)^2.
+    EXPECT_NEAR(force, steel.young_pa * 0.5 * (ri + rj) * u, 1e-12 * std::abs(force));
+    EXPECT_LT(std::abs(force), steel.yield_pa * kPi * std::min(ri, rj) * std::min(ri, rj));
+    Vec3 shear = lane(b.shear, l), moment = lane(b.moment, l);
+    const ShearMomentOutcome sm =
+        steel_shear_moment(c, shear, moment, lane(b.tangential_increment, l), lane(b.rotation_increment, l));
+    EXPECT_EQ(sm.sliding_dissipated, 0.0);
+    EXPECT_EQ(sm.moment_dissipated, 0.0);
+    const double stored_after = steel_stored_energy(c, h, u);
+    EXPECT_EQ(b.normal_force_after[l], force);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(b.shear_after[a][l], shear[a]);
+      EXPECT_EQ(b.moment_after[a][l], moment[a]);
+    }
+    const double normal_dissipated = 0.5 * (-150.0 + force) * (u - u_prev) - (stored_after - stored_before);
+    EXPECT_EQ(b.plastic[l], normal_dissipated + sm.moment_dissipated);
+    EXPECT_EQ(b.stored[l], stored_after + 0.5 * shear.squaredNorm() * (1.0 / c.shear_stiffness) +
+                               0.5 * moment.squaredNorm() * (1.0 / c.rolling_stiffness));
+    const Vec3 n = lane(b.normal, l);
+    const Vec3 f = -force * n + shear;
+    const Vec3 ti = -(b.lever_i[l] * n.cross(shear) + moment);
+    const Vec3 tj = moment - b.lever_j[l] * n.cross(shear);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(b.force_on_second[a][l], f[a]);
+      EXPECT_EQ(b.torque_on_first[a][l], ti[a]);
+      EXPECT_EQ(b.torque_on_second[a][l], tj[a]);
+    }
+  }
+}
+
+TEST(LinkKernel, RebarLanesThatYieldBreakOrSlideAreLeftToTheGeneralLaw) {
+  // Stretched by 1 %: past F_y/K_n = sigma_y pi r^2/(E_s R_avg), about 3e-3 of D_init here.
+  {
+    KernelCase k(0.01, 1.0, 8);
+    make_rebar(k, 0.0);
+    link_batch_kernel(k.context, k.batch);
+    for (int l = 0; l < kLinkBatch; ++l) EXPECT_EQ(k.batch.fast[l], kGeneralLane) << "yielding lane " << l;
+  }
+  // Past the rupture strain (10 %): it breaks.
+  {
+    KernelCase k(0.2, 1.0, 9);
+    make_rebar(k, 0.0);
+    link_batch_kernel(k.context, k.batch);
+    for (int l = 0; l < kLinkBatch; ++l) EXPECT_EQ(k.batch.fast[l], kGeneralLane) << "breaking lane " << l;
+  }
+  // A shear far past F_y/sqrt(3).
+  {
+    KernelCase k(-1e-5, 1e9, 10);
+    make_rebar(k, 0.0);
+    link_batch_kernel(k.context, k.batch);
+    for (int l = 0; l < kLinkBatch; ++l) EXPECT_EQ(k.batch.fast[l], kGeneralLane) << "sliding lane " << l;
+  }
+  // Mixed with concrete links in one batch: each lane by its own law.
+  {
+    KernelCase k(-1e-5, 1.0, 11);
+    make_rebar(k, 0.0);
+    for (int l = 0; l < kLinkBatch; l += 2) k.batch.lane[l] = kVirginLink;
+    link_batch_kernel(k.context, k.batch);
+    for (int l = 0; l < kLinkBatch; ++l)
+      EXPECT_EQ(k.batch.fast[l], l % 2 ? kElasticRebar : kVirginLink) << "lane " << l;
+    // The rebar lanes carry the steel's stiffness, E_s/E of the concrete's.
+    const ConcreteLinkConstants c = concrete_link_constants(k.r[0], k.r[2], k.batch.d_init[1], k.material);
+    const double concrete_force = c.normal_stiffness * (k.batch.distance[1] - k.batch.d_init[1]);
+    EXPECT_NEAR(k.batch.normal_force_after[1] / concrete_force, SteelParams{}.young_pa / test_concrete().young_pa,
+                1e-9);
   }
 }
 

@@ -95,28 +95,54 @@ TEST(StepInvariants, SameBitsWhenTheVerletListIsRebuiltEveryStep) {
 }
 
 // The per-DE index: interactions of DE p as first are [first_offset[p], first_offset[p+1]),
-// as second the entries of second_list, in increasing order.
-TEST(StepInvariants, PerDeIndexMatchesTheStore) {
-  Simulation sim = crushed_block();
-  sim.initialise();
-  for (int s = 0; s < 200; ++s) sim.step();
-  const InteractionStore& st = sim.interactions;
-  const std::size_t n = sim.particles.size();
+// as second (with first in an earlier block) the entries of second_list, in increasing order.
+void expect_index_matches(const InteractionStore& st, std::size_t n, std::size_t block) {
   ASSERT_EQ(st.first_offset.size(), n + 1);
   ASSERT_EQ(st.second_offset.size(), n + 1);
   ASSERT_EQ(st.first_offset[n], st.size());
-  ASSERT_EQ(st.second_list.size(), st.size());
+  std::size_t crossing = 0;
+  for (std::size_t k = 0; k < st.size(); ++k)
+    if (st.first[k] / block < st.second[k] / block) ++crossing;
+  ASSERT_EQ(st.second_list.size(), crossing);
   for (std::size_t p = 0; p < n; ++p) {
     for (Index k = st.first_offset[p]; k < st.first_offset[p + 1]; ++k) {
       ASSERT_EQ(st.first[k], p);
     }
     for (Index e = st.second_offset[p]; e < st.second_offset[p + 1]; ++e) {
       ASSERT_EQ(st.second[st.second_list[e]], p);
+      ASSERT_LT(st.first[st.second_list[e]] / block, p / block);
       if (e > st.second_offset[p]) {
         ASSERT_LT(st.second_list[e - 1], st.second_list[e]);
       }
     }
   }
+}
+
+TEST(StepInvariants, PerDeIndexMatchesTheStore) {
+  Simulation sim = crushed_block();
+  sim.initialise();
+  for (int s = 0; s < 200; ++s) sim.step();
+  expect_index_matches(sim.interactions, sim.particles.size(), 1024);
+  // The same store indexed with blocks of 4 DEs, so that many pairs cross.
+  InteractionStore st = sim.interactions;
+  st.build_adjacency(sim.particles.size(), 4);
+  EXPECT_GT(st.second_list.size(), st.size() / 2);
+  expect_index_matches(st, sim.particles.size(), 4);
+}
+
+// By hand: DEs 0..5 in blocks of 2 ({0,1}, {2,3}, {4,5}).
+TEST(StepInvariants, SecondListHoldsThePairsFromEarlierBlocks) {
+  InteractionStore st;
+  st.push(0, 1, InteractionKind::Contact);  // same block
+  st.push(0, 3, InteractionKind::Contact);  // crosses: DE 3 gets it
+  st.push(1, 4, InteractionKind::Contact);  // crosses: DE 4
+  st.push(2, 3, InteractionKind::Contact);  // same block
+  st.push(3, 4, InteractionKind::Contact);  // crosses: DE 4
+  st.push(4, 5, InteractionKind::Contact);  // same block
+  st.build_adjacency(6, 2);
+  EXPECT_EQ(st.second_offset, (std::vector<Index>{0, 0, 0, 0, 1, 3, 3}));
+  EXPECT_EQ(st.second_list, (std::vector<Index>{1, 2, 4}));
+  EXPECT_EQ(st.first_offset, (std::vector<Index>{0, 2, 3, 4, 5, 6, 6}));
 }
 
 }  // namespace

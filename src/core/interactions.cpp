@@ -33,22 +33,28 @@ void InteractionStore::push(Index a, Index b, InteractionKind k, const LinkHisto
   normal_force.push_back(0.0);
 }
 
-void InteractionStore::build_adjacency(std::size_t n_particles) {
+void InteractionStore::build_adjacency(std::size_t n_particles, std::size_t block) {
+  assert(block > 0);
+  // Interaction k is in second_list when its first DE lies in an earlier block
+  // than its second.
+  auto crosses = [&](std::size_t k) { return first[k] < second[k] / block * block; };
   first_offset.assign(n_particles + 1, 0);
   second_offset.assign(n_particles + 1, 0);
   for (std::size_t k = 0; k < size(); ++k) {
     assert(k == 0 || first[k - 1] <= first[k]);  // sorted by first
     ++first_offset[first[k] + 1];
-    ++second_offset[second[k] + 1];
+    if (crosses(k)) ++second_offset[second[k] + 1];
   }
   for (std::size_t p = 0; p < n_particles; ++p) {
     first_offset[p + 1] += first_offset[p];
     second_offset[p + 1] += second_offset[p];
   }
   second_list.resize(second_offset[n_particles]);
+  second_list.shrink_to_fit();
   std::vector<Index> fill(second_offset.begin(), second_offset.end() - 1);
   // Interactions visited in increasing index: each DE's entries come out sorted.
-  for (std::size_t k = 0; k < size(); ++k) second_list[fill[second[k]]++] = static_cast<Index>(k);
+  for (std::size_t k = 0; k < size(); ++k)
+    if (crosses(k)) second_list[fill[second[k]]++] = static_cast<Index>(k);
 }
 
 }  // namespace demcrete

@@ -24,9 +24,11 @@ struct InteractionStore {
   // (normal_force, shear_force, moment) and the positions in a second pass.
 
   // Per-DE index (CSR), rebuilt with the list. The store is sorted by first, so
-  // the interactions with first == p are [first_offset[p], first_offset[p+1]);
-  // those with second == p are second_list[second_offset[p] .. second_offset[p+1]),
-  // in increasing order.
+  // the interactions with first == p are [first_offset[p], first_offset[p+1]).
+  // second_list[second_offset[p] .. second_offset[p+1]) holds, in increasing
+  // order, those with second == p whose first lies in an earlier block of
+  // `block` DEs (the force loop's blocks): the ones the gather adds to p (the
+  // force loop gives p its terms from its own block).
   std::vector<Index> first_offset;
   std::vector<Index> second_offset;
   std::vector<Index> second_list;
@@ -37,7 +39,7 @@ struct InteractionStore {
   // Appends an interaction of kind k with history h (h.kind is set to k; keep the
   // list sorted: see merge).
   void push(Index a, Index b, InteractionKind k, const LinkHistory& h = {});
-  void build_adjacency(std::size_t n_particles);
+  void build_adjacency(std::size_t n_particles, std::size_t block);
   // Bytes held per interaction by the persistent arrays (for the benchmarks).
   static constexpr std::size_t persistent_bytes_per_interaction() {
     return 2 * sizeof(Index) + sizeof(LinkHistory) + 2 * sizeof(Vec3) + sizeof(double);

@@ -1,7 +1,10 @@
 #include "core/link_kernel.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "laws/steel_law.hpp"
 
 namespace demcrete {
 
@@ -221,6 +224,74 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
     b.shear_after[0][l] = g0, b.shear_after[1][l] = g1, b.shear_after[2][l] = g2;
     b.moment_after[0][l] = q0, b.moment_after[1][l] = q1, b.moment_after[2][l] = q2;
     b.normal_force_after[l] = f_n;
+  }
+  if (!b.has_rebar) return;
+
+  // Rebar links (SPEC 3.6) that have never yielded, from the kinematics above.
+  const SteelParams& steel = c.steel;
+  const double sqrt3 = std::sqrt(3.0);
+#pragma omp simd
+  for (int l = 0; l < kLinkBatch; ++l) {
+    const double ri = b.radius_i[l], rj = b.radius_j[l];
+    // steel_link_constants
+    const double mean_radius = 0.5 * (ri + rj);
+    const double bar_radius = std::min(ri, rj);
+    const double kn = steel.young_pa * mean_radius;
+    const double ks = kn / (2.0 * (1.0 + kSteelPoisson));
+    const double kr = 0.25 * kn * bar_radius * bar_radius;
+    const double yield_force = steel.yield_pa * (kPi * bar_radius * bar_radius);
+    const double hardening = kn * steel.hardening_ratio / (1.0 - steel.hardening_ratio);
+    const double rupture_opening = steel.rupture_strain * b.d_init[l];
+    const double shear_limit = yield_force / sqrt3;
+    const double moment_limit = steel.yield_pa * 4.0 / 3.0 * bar_radius * bar_radius * bar_radius;
+    // steel_normal_force with u_p = 0: elastic while |K_n u| <= F_y, below rupture.
+    const double opening = b.distance[l] - b.d_init[l], opening_prev = b.distance_prev[l] - b.d_init[l];
+    const double trial = kn * (opening - 0.0);
+    const double relative = trial - hardening * 0.0;
+    bool ok = b.lane[l] == kElasticRebar;
+    ok &= !(opening > rupture_opening);
+    ok &= std::abs(relative) - yield_force <= 0.0;
+    // steel_shear_moment: both springs stay inside their limits, before and after.
+    const double s0 = b.shear[0][l], s1 = b.shear[1][l], s2 = b.shear[2][l];
+    const double m0 = b.moment[0][l], m1 = b.moment[1][l], m2 = b.moment[2][l];
+    const double st0 = s0 + -ks * b.tangential_increment[0][l], st1 = s1 + -ks * b.tangential_increment[1][l],
+                 st2 = s2 + -ks * b.tangential_increment[2][l];
+    const double mt0 = m0 + -kr * b.rotation_increment[0][l], mt1 = m1 + -kr * b.rotation_increment[1][l],
+                 mt2 = m2 + -kr * b.rotation_increment[2][l];
+    const double shear_limit2 = shear_limit * shear_limit, moment_limit2 = moment_limit * moment_limit;
+    ok &= s0 * s0 + s1 * s1 + s2 * s2 <= shear_limit2;
+    ok &= st0 * st0 + st1 * st1 + st2 * st2 <= shear_limit2;
+    ok &= m0 * m0 + m1 * m1 + m2 * m2 <= moment_limit2;
+    ok &= mt0 * mt0 + mt1 * mt1 + mt2 * mt2 <= moment_limit2;
+    // Energies as the general path: steel_stored_energy before and after, the
+    // trapezoid work of the normal spring, the shear and rolling springs.
+    const double force_prev_elastic = kn * (opening_prev - 0.0);
+    const double stored_before = 0.5 * force_prev_elastic * force_prev_elastic / kn;
+    const double stored_after = 0.5 * trial * trial / kn;
+    const double normal_work = 0.5 * (b.normal_force_before[l] + trial) * (opening - opening_prev);
+    const double normal_dissipated = normal_work - (stored_after - stored_before);
+    const double inverse_ks = 1.0 / ks;
+    const double inverse_kr = kr > 0.0 ? 1.0 / (kr > 0.0 ? kr : 1.0) : 0.0;
+    const double stored = stored_after + 0.5 * (st0 * st0 + st1 * st1 + st2 * st2) * inverse_ks +
+                          0.5 * (mt0 * mt0 + mt1 * mt1 + mt2 * mt2) * inverse_kr;
+    // Forces and torques, as for the other lanes.
+    const double n0 = b.normal[0][l], n1 = b.normal[1][l], n2 = b.normal[2][l];
+    const double c0 = n1 * st2 - n2 * st1, c1 = n2 * st0 - n0 * st2, c2 = n0 * st1 - n1 * st0;
+    const double lever_i = b.lever_i[l], lever_j = b.lever_j[l];
+    auto set = [ok, l](double (&a)[3][kLinkBatch], double x0, double x1, double x2) {
+      a[0][l] = ok ? x0 : a[0][l];
+      a[1][l] = ok ? x1 : a[1][l];
+      a[2][l] = ok ? x2 : a[2][l];
+    };
+    set(b.force_on_second, -trial * n0 + st0, -trial * n1 + st1, -trial * n2 + st2);
+    set(b.torque_on_first, -(lever_i * c0 + mt0), -(lever_i * c1 + mt1), -(lever_i * c2 + mt2));
+    set(b.torque_on_second, mt0 - lever_j * c0, mt1 - lever_j * c1, mt2 - lever_j * c2);
+    set(b.shear_after, st0, st1, st2);
+    set(b.moment_after, mt0, mt1, mt2);
+    b.normal_force_after[l] = ok ? trial : b.normal_force_after[l];
+    b.plastic[l] = ok ? normal_dissipated + 0.0 : b.plastic[l];
+    b.stored[l] = ok ? stored : b.stored[l];
+    b.fast[l] = ok ? kElasticRebar : b.fast[l];
   }
 }
 

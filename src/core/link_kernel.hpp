@@ -11,14 +11,22 @@
 // order, and floating-point contraction is off (CMakeLists.txt): every variant
 // computes the same bits as the scalar functions.
 //
-// The kernel also takes the frictional contacts whose zero-force distance the
-// caller could give (all but the broken links that had been compacted):
-// frictional_contact (laws/contact_law.hpp) when they touch, and the force
-// loop's separated case when they do not, with the same arithmetic.
+// The kernel also takes the frictional contacts, with the zero-force distance
+// the caller gives (R_i + R_j, or less for a broken link: D_init, or D_init
+// - delta_p if it had been compacted): frictional_contact
+// (laws/contact_law.hpp) when they touch, and the force loop's separated case
+// when they do not, with the same arithmetic.
 //
-// What leaves these branches (a rebar link, a link past delta1 or w_t, a link
-// that slides, a link with a history) is marked `fast = kGeneralLane`, and the
-// caller's general path takes it from the kinematics.
+// And, when the batch holds some (the bars' DEs come after the concrete, so
+// their links fill batches of their own), the rebar links that have never
+// yielded and stay elastic, unbroken, with their shear and moment inside the
+// limits: steel_link_constants, steel_normal_force, steel_shear_moment and
+// steel_stored_energy (laws/steel_law.hpp) on that branch, in the same order.
+//
+// What leaves these branches (a link past delta1 or w_t, a link that slides, a
+// link with a history, a rebar link that yields) is marked
+// `fast = kGeneralLane`, and the caller's general path takes it from the
+// kinematics.
 #pragma once
 #include <cstdint>
 
@@ -33,9 +41,11 @@ inline constexpr int kLinkBatch = 16;
 inline constexpr std::int32_t kGeneralLane = 0;    // the general law
 inline constexpr std::int32_t kVirginLink = 1;     // a concrete link, Elastic, never past delta1 or w_t
 inline constexpr std::int32_t kSimpleContact = 2;  // a contact, with `touch` and `contact_young` given
+inline constexpr std::int32_t kElasticRebar = 4;   // a rebar link, Elastic (never yielded), LinkBatch::has_rebar set
 // LinkBatch::fast, what the kernel did: kGeneralLane (nothing), kVirginLink
 // (the link stayed on AB/AE inside its limit), kSimpleContact (a contact that
-// touches), or
+// touches), kElasticRebar (the rebar link stayed elastic, unbroken, its shear
+// and moment inside their limits), or
 inline constexpr std::int32_t kSeparatedContact = 3;  // a contact apart: no force, its shear released
 
 // The kernel reads and writes arrays of Vec3 as xyz triples of doubles.
@@ -53,6 +63,7 @@ struct LinkKernelContext {
   ConcreteMaterial concrete;
   double inverse_ks_over_kn;       // 0 when ks/kn = 0
   double inverse_beta;             // 1/beta_r, 0 when beta_r = 0
+  SteelParams steel;               // the rebar law (kElasticRebar lanes)
 };
 
 // Structure of arrays over the lanes of a batch. Lanes past `count` (the last
@@ -62,10 +73,12 @@ struct LinkKernelContext {
 struct LinkBatch {
   // Filled by the caller: the interaction and its state before the step.
   int count = 0;
+  bool has_rebar = false;           // some lane is kElasticRebar: the kernel runs the rebar law too
+  Index index[kLinkBatch];          // the interactions (store indices, increasing)
   Index first[kLinkBatch];          // DE i
   Index second[kLinkBatch];         // DE j
   double d_init[kLinkBatch];        // m (unused for a contact)
-  std::int32_t lane[kLinkBatch];     // kGeneralLane, kVirginLink or kSimpleContact
+  std::int32_t lane[kLinkBatch];     // kGeneralLane, kVirginLink, kSimpleContact or kElasticRebar
   double touch[kLinkBatch];          // m, kSimpleContact: the contact's zero-force distance
   double contact_young[kLinkBatch];  // Pa, kSimpleContact: E of its K_n = E R_avg
   double shear_before[3][kLinkBatch];   // N, stored shear force
@@ -88,7 +101,7 @@ struct LinkBatch {
   double force_on_second[3][kLinkBatch];  // N, -F n + F_s (the first DE gets minus this)
   double torque_on_first[3][kLinkBatch];  // N m, -(a_i n x F_s + M)
   double torque_on_second[3][kLinkBatch];  // N m, M - a_j n x F_s
-  double plastic[kLinkBatch];   // J, link: dissipated this step (normal round-off + moment slip)
+  double plastic[kLinkBatch];   // J, link: dissipated this step (normal round-off + moment slip; rebar: round-off)
   double friction[kLinkBatch];  // J, contact: dissipated by sliding (or released: apart) this step
   double stored[kLinkBatch];    // J, elastic energy at this step's positions
 };

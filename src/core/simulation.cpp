@@ -13,6 +13,13 @@
 
 namespace demcrete {
 
+namespace {
+// DEs per block of the force loop: small enough to balance the threads, large
+// enough to amortise the per-block energy partial sums. Fixed (not derived from
+// the thread count), so the energy sums are the same with any number of threads.
+constexpr std::size_t kForceBlock = 1024;
+}  // namespace
+
 double EnergySnapshot::balance_error() const {
   const double now = kinetic + elastic + ledger.dissipated();
   const double work = ledger.boundary_work + ledger.gravity_work;
@@ -140,6 +147,8 @@ void Simulation::mark_body_build() {
 void Simulation::rebuild_neighbours() {
   ScopedPhase timer(timers, Phase::Neighbour);
   ++rebuild_count;
+  // DEs moved from outside the step: no interaction is known to be at rest.
+  const bool moved_from_outside = rebuild_requested_;
   rebuild_requested_ = false;
   find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_);
 
@@ -164,6 +173,7 @@ void Simulation::rebuild_neighbours() {
     s.first[kept] = s.first[k];
     s.second[kept] = s.second[k];
     s.history[kept] = s.history[k];
+    if (moved_from_outside) s.history[kept].flags &= static_cast<std::uint8_t>(~kFrozenAtRest);
     s.shear_force[kept] = s.shear_force[k];
     s.moment[kept] = s.moment[k];
     s.normal_force[kept] = s.normal_force[k];
@@ -214,7 +224,7 @@ void Simulation::rebuild_neighbours() {
   merge_array(s.shear_force, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.moment, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.normal_force, [](std::size_t) { return 0.0; });
-  interactions.build_adjacency(particles.size());
+  interactions.build_adjacency(particles.size(), kForceBlock);
 
   rebuild_body_contacts();
   // The candidate buffer is not kept between builds (8 bytes per pair: it
@@ -300,10 +310,6 @@ double Simulation::plastic_closure_of(std::size_t k) const {
 
 namespace {
 
-// DEs per block of the force loop: small enough to balance the threads, large
-// enough to amortise the per-block energy partial sums. Fixed (not derived from
-// the thread count), so the energy sums are the same with any number of threads.
-constexpr std::size_t kForceBlock = 1024;
 
 // What the general path of the force loop takes from the kernel's batch, per interaction.
 struct PairKinematics {
@@ -314,6 +320,16 @@ struct PairKinematics {
   Vec3 rotation_increment;    // rad, (w_j - w_i) dt
   double distance, distance_prev, lever_i, radius_j;
 };
+
+// Whether fast lane l of the batch gave exact zeros: no force, shear, moment,
+// stored or dissipated energy (what the caller takes of each kind of fast lane).
+inline bool batch_lane_is_zero(const LinkBatch& b, int l) {
+  if (b.fast[l] == kSeparatedContact) return b.friction[l] == 0.0;  // its state is set to zero
+  bool zero = b.normal_force_after[l] == 0.0 && b.stored[l] == 0.0 &&
+              (b.fast[l] == kSimpleContact ? b.friction[l] : b.plastic[l]) == 0.0;
+  for (int a = 0; a < 3; ++a) zero = zero && b.shear_after[a][l] == 0.0 && b.moment_after[a][l] == 0.0;
+  return zero;
+}
 
 inline PairKinematics batch_kinematics(const LinkBatch& b, Index l) {
   auto vec = [l](const double (&a)[3][kLinkBatch]) { return Vec3(a[0][l], a[1][l], a[2][l]); };
@@ -371,6 +387,14 @@ void Simulation::compute_interaction_forces() {
   kernel.concrete = concrete;
   kernel.inverse_ks_over_kn = inverse_ks_over_kn;
   kernel.inverse_beta = inverse_beta;
+  kernel.steel = params.steel;
+  // Frozen DEs: fully fixed with no velocity and no spin (they do not move).
+  frozen_.resize(n);
+  for_blocks(n, [&](std::size_t begin, std::size_t end, std::size_t) {
+    for (std::size_t p = begin; p < end; ++p)
+      frozen_[p] = P.fixed[p] == kFullyFixed && P.velocity[p] == Vec3::Zero() && P.angular_velocity[p] == Vec3::Zero();
+  });
+  const std::uint8_t* const frozen = frozen_.data();
   std::vector<std::array<double, 4>> partial(block_count(n, kForceBlock));
   // Threads take runs of blocks of about equal time at the last step (at the
   // first, of equal interaction counts).
@@ -389,19 +413,34 @@ void Simulation::compute_interaction_forces() {
     // The block's interactions, in store order (by first DE, then second), in
     // batches: the vectorised kernel (core/link_kernel.cpp) computes the
     // kinematics of every interaction of the batch, and the whole step of the
-    // virgin elastic links and of the frictional contacts whose zero-force
+    // virgin elastic links, of the elastic rebar links and of the frictional contacts whose zero-force
     // distance is known here; the general path below takes the others. Every sum
     // is then taken in increasing interaction order, as in one scalar pass: a
     // DE's sum gets its `second` terms from the DEs before it in the block, then
     // its own `first` terms.
+    //
+    // The interactions between two frozen DEs (fully fixed, at rest: a slab's
+    // clamped border) whose last step gave exact zeros are skipped: their terms
+    // are +0 or -0, and adding a zero to a sum that starts at +0 changes no bit.
     LinkBatch batch;
     const Index k_stop = s.first_offset[end];
-    for (Index k_batch = s.first_offset[begin]; k_batch < k_stop; k_batch += kLinkBatch) {
-      const Index batch_end = std::min<Index>(k_stop, k_batch + kLinkBatch);
-      batch.count = static_cast<int>(batch_end - k_batch);
+    Index k_next = s.first_offset[begin];
+    while (k_next < k_stop) {
+      int count = 0;
+      for (; k_next < k_stop && count < kLinkBatch; ++k_next) {
+        LinkHistory& h = s.history[k_next];
+        if (h.flags & kFrozenAtRest) {
+          if (frozen[s.first[k_next]] & frozen[s.second[k_next]]) continue;
+          h.flags &= static_cast<std::uint8_t>(~kFrozenAtRest);  // set going again
+        }
+        batch.index[count++] = k_next;
+      }
+      if (count == 0) break;
+      batch.count = count;
+      batch.has_rebar = false;
       for (int l = 0; l < kLinkBatch; ++l) {
         // Lanes past the end repeat the batch's first interaction, as inactive lanes.
-        const Index k = l < batch.count ? k_batch + static_cast<Index>(l) : k_batch;
+        const Index k = batch.index[l < count ? l : 0];
         const LinkHistory& h = s.history[k];
         batch.first[l] = s.first[k];
         batch.second[l] = s.second[k];
@@ -413,11 +452,15 @@ void Simulation::compute_interaction_forces() {
           if (h.kind == InteractionKind::ConcreteLink && h.state == LinkState::Elastic && h.max_closure == 0.0 &&
               h.max_opening == 0.0) {
             batch.lane[l] = kVirginLink;
-          } else if (h.kind == InteractionKind::Contact && !((h.flags & kWasCohesive) && h.max_closure > 0.0)) {
-            // A broken link that was compacted needs its plastic closure: general path.
+          } else if (h.kind == InteractionKind::SteelLink && h.state == LinkState::Elastic && h.max_closure == 0.0) {
+            batch.lane[l] = kElasticRebar;
+            batch.has_rebar = true;
+          } else if (h.kind == InteractionKind::Contact) {
+            // A broken link that was compacted touches again at D_init - delta_p.
             const Index i = batch.first[l], j = batch.second[l];
+            const double closure = (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0;
             batch.lane[l] = kSimpleContact;
-            batch.touch[l] = contact_distance(h, P.radius[i], P.radius[j], 0.0);
+            batch.touch[l] = contact_distance(h, P.radius[i], P.radius[j], closure);
             batch.contact_young[l] = contact_young(i, j);
           }
         }
@@ -428,12 +471,16 @@ void Simulation::compute_interaction_forces() {
         batch.normal_force_before[l] = s.normal_force[k];
       }
       link_batch_kernel(kernel, batch);
-      for (Index k = k_batch; k < batch_end; ++k) {
-        const Index l = k - k_batch;
+      for (int l = 0; l < count; ++l) {
+        const Index k = batch.index[l];
         const Index i = s.first[k], j = s.second[k];
         Vec3& force_on_first = block_force[i - begin];
         Vec3& torque_on_first = block_torque[i - begin];
         const std::int32_t fast = batch.fast[l];
+        // A fast lane between frozen DEs that gave exact zeros is skipped from now
+        // on (the general lanes are not: links with a history, rare there).
+        if (fast != kGeneralLane && (frozen[i] & frozen[j]) && batch_lane_is_zero(batch, l))
+          s.history[k].flags |= kFrozenAtRest;
         if (fast == kSeparatedContact) {
           // As the general path's separated contact below: the shear slips away.
           dissipated[0] += batch.friction[l];
@@ -448,8 +495,9 @@ void Simulation::compute_interaction_forces() {
           s.shear_force[k] = Vec3(batch.shear_after[0][l], batch.shear_after[1][l], batch.shear_after[2][l]);
           s.moment[k] = Vec3(batch.moment_after[0][l], batch.moment_after[1][l], batch.moment_after[2][l]);
           s.normal_force[k] = normal_force;
-          if (fast == kVirginLink) dissipated[1] += batch.plastic[l];
-          else dissipated[0] += batch.friction[l];
+          // (A rebar link's sliding term, exactly 0, is left out: adding +0 changes no bit.)
+          if (fast == kSimpleContact) dissipated[0] += batch.friction[l];
+          else dissipated[1] += batch.plastic[l];
           dissipated[3] += batch.stored[l];
           force_on_first -= f;
           torque_on_first += Vec3(batch.torque_on_first[0][l], batch.torque_on_first[1][l], batch.torque_on_first[2][l]);
@@ -467,111 +515,89 @@ void Simulation::compute_interaction_forces() {
           const double distance = q.distance, distance_prev = q.distance_prev, lever_i = q.lever_i;
           const double ri = batch.radius_i[l], rj = q.radius_j;
           LinkHistory& h = s.history[k];
+          // Every contact is a kernel lane: what comes here is a link (a concrete
+          // link with a history or leaving AB/AE, a rebar link that yields or breaks).
           InteractionKind kind = h.kind;
-          double touch = 0.0;
-          if (kind == InteractionKind::Contact) {
-            touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0);
-            if (distance >= touch) {
-              // Separated: the Coulomb limit has dropped to zero, so whatever the shear
-              // spring still held slips away (friction); the history starts afresh.
-              // No force: the gather of `second` skips contacts with a zero normal force.
-              if (s.shear_force[k].squaredNorm() > 0.0 && ks_over_kn > 0.0)
-                dissipated[0] += 0.5 * s.shear_force[k].squaredNorm() / (ks_over_kn * contact_kn(i, j));
-              s.shear_force[k].setZero();
-              s.moment[k].setZero();
-              s.normal_force[k] = 0.0;
-              continue;
-            }
-          }
+          assert(kind == InteractionKind::ConcreteLink || kind == InteractionKind::SteelLink);
           Vec3& shear = s.shear_force[k];
           Vec3& moment = s.moment[k];
           shear = q.shear;
+          moment = q.moment;
           const Vec3& tangential_increment = q.tangential_increment;
+          const Vec3& rotation_increment = q.rotation_increment;
           double normal_force = 0.0;
-
-          if (kind == InteractionKind::ConcreteLink || kind == InteractionKind::SteelLink) {
-            moment = q.moment;
-            const Vec3& rotation_increment = q.rotation_increment;
-            const double opening = distance - h.d_init, opening_prev = distance_prev - h.d_init;
-            const double force_prev = s.normal_force[k];
-            const LinkHistory before = h;
-            double kn, inverse_ks, inverse_kr, stored_before, stored_after;
-            bool broke;
-            ShearMomentOutcome sm;
-            // A virgin link on AB/AE before and after the step stores K_n w^2/2: the
-            // energy of the links leaving it skips the general energy function.
-            const bool virgin = kind == InteractionKind::ConcreteLink && before.state == LinkState::Elastic &&
-                                before.max_closure == 0.0 && before.max_opening == 0.0;
-            // (The virgin links that stay on AB/AE were done by the kernel.)
-            if (kind == InteractionKind::ConcreteLink) {
-              const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, concrete);
-              kn = c.normal_stiffness;
-              inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
-              const double inverse_mean_radius = young * c.inverse_normal_stiffness;
-              inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
-              stored_before = virgin ? 0.5 * c.normal_stiffness * opening_prev * opening_prev
-                                     : concrete_stored_energy(c, before, opening_prev);
-              normal_force = concrete_normal_force(c, h, opening);
-              broke = h.state == LinkState::Broken;
-              if (!broke) {
-                sm = concrete_shear_moment(c, normal_force, shear, moment, tangential_increment, rotation_increment);
-                if (sm.cohesion_lost) {
-                  h.state = LinkState::Broken;  // SPEC 3.2 choice: sliding ends the cohesion
-                  broke = true;
-                }
-              }
-              const bool still_virgin = virgin && h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
-              stored_after = broke ? 0.0
-                             : still_virgin ? 0.5 * c.normal_stiffness * opening * opening
-                                            : concrete_stored_energy(c, h, opening);
-            } else {
-              const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, steel);
-              kn = c.normal_stiffness;
-              inverse_ks = 1.0 / c.shear_stiffness;
-              inverse_kr = c.rolling_stiffness > 0.0 ? 1.0 / c.rolling_stiffness : 0.0;
-              stored_before = steel_stored_energy(c, before, opening_prev);
-              normal_force = steel_normal_force(c, h, opening);
-              broke = h.state == LinkState::Broken;
-              if (!broke) sm = steel_shear_moment(c, shear, moment, tangential_increment, rotation_increment);
-              stored_after = broke ? 0.0 : steel_stored_energy(c, h, opening);
-            }
-            // Normal spring: work done on it (trapezoid, exact on each linear branch)
-            // minus the change of its recoverable energy is what plasticity took.
-            const double normal_work = 0.5 * (force_prev + normal_force) * (opening - opening_prev);
-            const double normal_dissipated = normal_work - (stored_after - stored_before);
+          const double opening = distance - h.d_init, opening_prev = distance_prev - h.d_init;
+          const double force_prev = s.normal_force[k];
+          const LinkHistory before = h;
+          double kn, inverse_ks, inverse_kr, stored_before, stored_after;
+          bool broke;
+          ShearMomentOutcome sm;
+          // A virgin link on AB/AE before and after the step stores K_n w^2/2: the
+          // energy of the links leaving it skips the general energy function.
+          const bool virgin = kind == InteractionKind::ConcreteLink && before.state == LinkState::Elastic &&
+                              before.max_closure == 0.0 && before.max_opening == 0.0;
+          // (The virgin links that stay on AB/AE were done by the kernel.)
+          if (kind == InteractionKind::ConcreteLink) {
+            const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, concrete);
+            kn = c.normal_stiffness;
+            inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
+            const double inverse_mean_radius = young * c.inverse_normal_stiffness;
+            inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
+            stored_before = virgin ? 0.5 * c.normal_stiffness * opening_prev * opening_prev
+                                   : concrete_stored_energy(c, before, opening_prev);
+            normal_force = concrete_normal_force(c, h, opening);
+            broke = h.state == LinkState::Broken;
             if (!broke) {
-              dissipated[0] += sm.sliding_dissipated;
-              dissipated[1] += normal_dissipated + sm.moment_dissipated;
-              dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks + 0.5 * moment.squaredNorm() * inverse_kr;
-            } else {
-              // Rupture: the energy the link held is released, and the pair becomes a
-              // frictional contact (SPEC 3.1, 3.2, 3.4) from this step on.
-              dissipated[2] += normal_dissipated;
-              h.kind = kind = InteractionKind::Contact;
-              dissipated[2] += 0.5 * moment.squaredNorm() * inverse_kr;
-              moment.setZero();
-              touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
-              normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
-              const double limit = friction_limit(normal_force, tan_phi);
-              const double shear_energy = 0.5 * shear.squaredNorm() * inverse_ks;
-              const double magnitude = shear.norm();
-              if (magnitude > limit) shear *= limit / magnitude;
-              dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() * inverse_ks;
-              // A link that breaks in compression hands part of its energy to the contact
-              // it becomes: only the rest is released.
-              const double overlap = touch - distance;
-              if (overlap > 0.0) {
-                dissipated[2] -= 0.5 * kn * overlap * overlap;
-                dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() * inverse_ks;
+              sm = concrete_shear_moment(c, normal_force, shear, moment, tangential_increment, rotation_increment);
+              if (sm.cohesion_lost) {
+                h.state = LinkState::Broken;  // SPEC 3.2 choice: sliding ends the cohesion
+                broke = true;
               }
             }
+            const bool still_virgin = virgin && h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
+            stored_after = broke ? 0.0
+                           : still_virgin ? 0.5 * c.normal_stiffness * opening * opening
+                                          : concrete_stored_energy(c, h, opening);
           } else {
-            const double kn = contact_kn(i, j), ks = ks_over_kn * kn;
+            const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, steel);
+            kn = c.normal_stiffness;
+            inverse_ks = 1.0 / c.shear_stiffness;
+            inverse_kr = c.rolling_stiffness > 0.0 ? 1.0 / c.rolling_stiffness : 0.0;
+            stored_before = steel_stored_energy(c, before, opening_prev);
+            normal_force = steel_normal_force(c, h, opening);
+            broke = h.state == LinkState::Broken;
+            if (!broke) sm = steel_shear_moment(c, shear, moment, tangential_increment, rotation_increment);
+            stored_after = broke ? 0.0 : steel_stored_energy(c, h, opening);
+          }
+          // Normal spring: work done on it (trapezoid, exact on each linear branch)
+          // minus the change of its recoverable energy is what plasticity took.
+          const double normal_work = 0.5 * (force_prev + normal_force) * (opening - opening_prev);
+          const double normal_dissipated = normal_work - (stored_after - stored_before);
+          if (!broke) {
+            dissipated[0] += sm.sliding_dissipated;
+            dissipated[1] += normal_dissipated + sm.moment_dissipated;
+            dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks + 0.5 * moment.squaredNorm() * inverse_kr;
+          } else {
+            // Rupture: the energy the link held is released, and the pair becomes a
+            // frictional contact (SPEC 3.1, 3.2, 3.4) from this step on.
+            dissipated[2] += normal_dissipated;
+            h.kind = kind = InteractionKind::Contact;
+            dissipated[2] += 0.5 * moment.squaredNorm() * inverse_kr;
+            moment.setZero();
+            const double touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
+            normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
+            const double limit = friction_limit(normal_force, tan_phi);
+            const double shear_energy = 0.5 * shear.squaredNorm() * inverse_ks;
+            const double magnitude = shear.norm();
+            if (magnitude > limit) shear *= limit / magnitude;
+            dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() * inverse_ks;
+            // A link that breaks in compression hands part of its energy to the contact
+            // it becomes: only the rest is released.
             const double overlap = touch - distance;
-            const ContactOutcome out = frictional_contact(overlap, shear, tangential_increment, kn, ks, tan_phi);
-            normal_force = out.normal_force;
-            dissipated[0] += out.dissipated;
-            dissipated[3] += 0.5 * kn * overlap * overlap + (ks > 0.0 ? 0.5 * shear.squaredNorm() / ks : 0.0);
+            if (overlap > 0.0) {
+              dissipated[2] -= 0.5 * kn * overlap * overlap;
+              dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() * inverse_ks;
+            }
           }
           s.normal_force[k] = normal_force;
           // Force on j: f = -F n + F_s; on i: -f. Torques: arm x force with the arms
@@ -684,12 +710,15 @@ void Simulation::gather_forces() {
       const Vec3 xj = P.position[p];
       const double rj = P.radius[p];
       for (Index e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e) {
-        const Index k = s.second_list[e];
+        const Index k = s.second_list[e];  // (first in an earlier block)
         const Index i = s.first[k];
-        if (i >= begin) continue;  // first in the same block: the force loop has added it
         const double normal_force = s.normal_force[k];
-        // A contact without force (separated) holds no shear either: nothing to add.
-        if (normal_force == 0.0 && s.history[k].kind == InteractionKind::Contact) continue;
+        // A contact without force (separated) holds no shear either, and a frozen
+        // pair at rest gives zeros (see the force loop): nothing to add.
+        if (normal_force == 0.0) {
+          const LinkHistory& h = s.history[k];
+          if (h.kind == InteractionKind::Contact || ((h.flags & kFrozenAtRest) && (frozen_[i] & frozen_[p]))) continue;
+        }
         const PairFrame frame = pair_frame(P.position[i], xj);
         const double lever_j = 0.5 * (frame.distance - P.radius[i] + rj);
         const Vec3& shear = s.shear_force[k];

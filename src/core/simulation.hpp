@@ -102,6 +102,8 @@ class Simulation {
   // Seconds each block of the force loop and of the gather took at the last
   // step: how the next step shares the blocks between threads (never what they compute).
   std::vector<double> force_block_seconds_, gather_block_seconds_;
+  // Per DE, set at each step: fully fixed with no velocity and no spin.
+  std::vector<std::uint8_t> frozen_;
   double skin_ = 0.0;
   double tan_friction_ = 0.0;  // tan(phi) of concrete
   std::vector<Vec3> body_position_at_build_;

@@ -33,6 +33,11 @@ enum LinkFlag : std::uint8_t {
   kEverSoftened = 1u << 1,  // the link has been past w_t at least once
   kWasCohesive = 1u << 2,   // created as a cohesive concrete link at t = 0
   kWasSteel = 1u << 3,      // created as a rebar link at t = 0
+  // A cache of the force loop, not part of the model: both DEs were frozen
+  // (fully fixed, at rest) and the interaction's last step gave exact zeros
+  // (forces, shear, moment, energies), so while they stay frozen it is skipped
+  // (docs/performance.md). Cleared when the DEs are moved from outside.
+  kFrozenAtRest = 1u << 4,
 };
 
 // History of the normal law of one interaction, and its kind. For frictional
