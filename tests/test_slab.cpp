@@ -62,33 +62,40 @@ TEST(Slab, ConcretePackedAroundTheBarsWithoutOverlap) {
   ASSERT_EQ(m.n_rebar, 4u * 6u * 36u);
   ASSERT_EQ(m.centres.size(), m.n_concrete + m.n_rebar);
   EXPECT_GT(m.n_concrete, 700u);
+  std::vector<std::size_t> concrete, steel;
+  for (std::size_t k = 0; k < m.centres.size(); ++k)
+    (m.material[k] == Material::Concrete ? concrete : steel).push_back(k);
+  ASSERT_EQ(concrete.size(), m.n_concrete);
+  ASSERT_EQ(steel.size(), m.n_rebar);
   // Every concrete-steel pair: centre distance >= R_c + R_s - 1e-3 min(R) (brute force).
   double worst = -1.0;
-  for (std::size_t c = 0; c < m.n_concrete; ++c)
-    for (std::size_t b = m.n_concrete; b < m.centres.size(); ++b) {
+  for (std::size_t c : concrete)
+    for (std::size_t b : steel) {
       const double overlap = m.radii[c] + m.radii[b] - (m.centres[c] - m.centres[b]).norm();
       worst = std::max(worst, overlap / std::min(m.radii[c], m.radii[b]));
     }
   EXPECT_LE(worst, kSlabOverlapTolerance);
   EXPECT_NEAR(worst, m.max_overlap_ratio, 1e-12);
-  // Concrete inside the slab box (up to the packing tolerance), radii in range, materials.
-  for (std::size_t k = 0; k < m.n_concrete; ++k) {
-    EXPECT_EQ(m.material[k], Material::Concrete);
+  // Concrete inside the slab box (up to the packing tolerance), radii in range.
+  for (std::size_t k : concrete) {
     EXPECT_GE(m.radii[k], 0.008);
     EXPECT_LE(m.radii[k], 0.016);
     EXPECT_GE(m.centres[k].z() - m.radii[k], -1e-3 * m.radii[k]);
     EXPECT_LE(m.centres[k].z() + m.radii[k], 0.1 + 1e-3 * m.radii[k]);
   }
-  for (std::size_t k = m.n_concrete; k < m.centres.size(); ++k) EXPECT_EQ(m.material[k], Material::Steel);
-  // Concrete in Morton order: consecutive DEs are neighbours in space, a few radii
-  // apart on average (in the packing's radius order they would be about a third of
-  // the slab apart, 0.15 m).
+  for (std::size_t k : steel) EXPECT_EQ(m.radii[k], 0.005);
+  // Concrete and steel in one Morton order: consecutive DEs are neighbours in
+  // space, a few radii apart on average (in the packing's radius order they would
+  // be about a third of the slab apart, 0.15 m), and the bars' DEs are spread
+  // through the store, not gathered at its end.
   double step = 0.0;
-  for (std::size_t k = 1; k < m.n_concrete; ++k) step += (m.centres[k] - m.centres[k - 1]).norm();
-  EXPECT_LT(step / static_cast<double>(m.n_concrete - 1), 3.0 * 0.016);
+  for (std::size_t k = 1; k < m.centres.size(); ++k) step += (m.centres[k] - m.centres[k - 1]).norm();
+  EXPECT_LT(step / static_cast<double>(m.centres.size() - 1), 3.0 * 0.016);
+  EXPECT_LT(steel.front(), m.centres.size() / 4);
+  EXPECT_GT(steel.back(), 3 * m.centres.size() / 4);
   // The packing fills the room the bars leave: solid fraction of that volume.
   double volume = 0.0;
-  for (std::size_t k = 0; k < m.n_concrete; ++k) volume += 4.0 / 3.0 * kPi * std::pow(m.radii[k], 3);
+  for (std::size_t k : concrete) volume += 4.0 / 3.0 * kPi * std::pow(m.radii[k], 3);
   const double room = 0.4 * 0.4 * 0.1 - m.n_rebar * 4.0 / 3.0 * kPi * std::pow(0.005, 3);
   EXPECT_NEAR(m.concrete_solid_fraction, volume / room, 1e-12);
   EXPECT_GT(m.concrete_solid_fraction, 0.45);
@@ -96,12 +103,29 @@ TEST(Slab, ConcretePackedAroundTheBarsWithoutOverlap) {
 
 TEST(Slab, BarPairsAndFixedBorders) {
   const SlabModel& m = small_slab();
+  // 24 bars of 36 DEs: 35 pairs each, 1 cm apart (touching 5 mm DEs), both steel.
   EXPECT_EQ(m.rebar_pairs.size(), 4u * 6u * 35u);
+  std::vector<int> pairs_of(m.centres.size(), 0);
   for (const CandidatePair& c : m.rebar_pairs) {
-    ASSERT_GE(c.first, m.n_concrete);  // indices shifted past the concrete
-    EXPECT_EQ(c.second, c.first + 1);
+    ASSERT_LT(c.first, c.second);
+    EXPECT_EQ(m.material[c.first], Material::Steel);
+    EXPECT_EQ(m.material[c.second], Material::Steel);
     EXPECT_NEAR((m.centres[c.second] - m.centres[c.first]).norm(), 0.01, 1e-12);
+    ++pairs_of[c.first];
+    ++pairs_of[c.second];
   }
+  // Each bar a chain: its two ends in one pair, its other DEs in two.
+  std::size_t ends = 0;
+  for (std::size_t k = 0; k < m.centres.size(); ++k) {
+    if (m.material[k] != Material::Steel) continue;
+    EXPECT_TRUE(pairs_of[k] == 1 || pairs_of[k] == 2) << k;
+    if (pairs_of[k] == 1) {
+      ++ends;
+      // Bars end 2 cm inside the lateral faces (0.36 m bars in 0.4 m): in the fixed border.
+      EXPECT_TRUE(m.fixed[k]) << k;
+    }
+  }
+  EXPECT_EQ(ends, 2u * 4u * 6u);
   std::size_t fixed = 0;
   for (std::size_t k = 0; k < m.centres.size(); ++k) {
     const Vec3& x = m.centres[k];
@@ -110,8 +134,6 @@ TEST(Slab, BarPairsAndFixedBorders) {
     fixed += m.fixed[k];
   }
   EXPECT_GT(fixed, 0u);
-  // Bars end 2 cm inside the lateral faces (0.36 m bars in 0.4 m): both ends fixed.
-  EXPECT_TRUE(m.fixed[m.rebar_pairs.front().first]);
 }
 
 TEST(Slab, ReinforcementRatioAndLayerDepths) {

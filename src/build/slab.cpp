@@ -94,42 +94,47 @@ SlabModel build_slab(const SlabParams& slab, const RebarParams& rebar, const Pac
     const double ratio = overlap / std::min(r[c.first], r[c.second]);
     if (ratio > kSlabOverlapTolerance) keep[c.first] = 0;
   }
-  // The kept concrete DEs in Morton order (the packing lists them by radius, so
-  // a DE's neighbours would be scattered over the whole store).
-  std::vector<Vec3> kept_centres;
-  std::vector<double> kept_radii;
+  // The kept concrete DEs, then the bars' (the Morton order below mixes them).
+  std::vector<Vec3> centres;
+  std::vector<double> radii;
   for (std::size_t k = 0; k < np; ++k) {
     if (!keep[k]) {
       ++m.removed_for_rebar;
       continue;
     }
-    kept_centres.push_back(m.packing.centres[k]);
-    kept_radii.push_back(m.packing.radii[k]);
+    centres.push_back(m.packing.centres[k]);
+    radii.push_back(m.packing.radii[k]);
   }
-  for (std::size_t k : morton_order(kept_centres, pp.r_min_m)) {
-    m.centres.push_back(kept_centres[k]);
-    m.radii.push_back(kept_radii[k]);
-  }
+  const std::size_t nc = centres.size();
+  double concrete_volume = 0.0;
+  for (std::size_t k = 0; k < nc; ++k) concrete_volume += 4.0 / 3.0 * kPi * std::pow(radii[k], 3);
+  centres.insert(centres.end(), bars.begin(), bars.end());
+  radii.insert(radii.end(), nb, rs);
   for (const CandidatePair& c : pairs) {
     if (c.first >= np || c.second < np || !keep[c.first]) continue;
     const double overlap = r[c.first] + r[c.second] - (x[c.second] - x[c.first]).norm();
     m.max_overlap_ratio = std::max(m.max_overlap_ratio, overlap / std::min(r[c.first], r[c.second]));
   }
 
-  // Concrete first, then rebar; the bar pairs shift by the concrete count.
-  const std::size_t nc = m.centres.size();
+  // Concrete and rebar DEs together in Morton order of cells R_min wide: DEs
+  // close in space get close indices (the packing lists them by radius), and a
+  // bar's DEs share force blocks with the concrete around them, so the gather
+  // has few links to add (docs/performance.md). The bar pairs follow.
   m.n_concrete = nc;
   m.n_rebar = nb;
-  m.material.assign(nc, Material::Concrete);
-  m.centres.insert(m.centres.end(), bars.begin(), bars.end());
-  m.radii.insert(m.radii.end(), nb, rs);
-  m.material.insert(m.material.end(), nb, Material::Steel);
-  for (CandidatePair& c : m.rebar_pairs) {
-    c.first += static_cast<Index>(nc);
-    c.second += static_cast<Index>(nc);
+  const std::vector<std::size_t> order = morton_order(centres, pp.r_min_m);
+  std::vector<Index> position(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    position[order[k]] = static_cast<Index>(k);
+    m.centres.push_back(centres[order[k]]);
+    m.radii.push_back(radii[order[k]]);
+    m.material.push_back(order[k] < nc ? Material::Concrete : Material::Steel);
   }
-  double concrete_volume = 0.0;
-  for (std::size_t k = 0; k < nc; ++k) concrete_volume += 4.0 / 3.0 * kPi * std::pow(m.radii[k], 3);
+  for (CandidatePair& c : m.rebar_pairs) {
+    const Index a = position[nc + c.first], b = position[nc + c.second];
+    c.first = std::min(a, b);
+    c.second = std::max(a, b);
+  }
   const double steel_volume = nb * 4.0 / 3.0 * kPi * rs * rs * rs;
   m.concrete_solid_fraction = concrete_volume / (spec.size_m.prod() - steel_volume);
 

@@ -26,14 +26,13 @@ std::vector<double> rebar_layer_heights(const SlabParams& slab, const RebarLayou
 // crossing a section normal to its bars, over that section (width x thickness).
 double reinforcement_pct_each_way_each_face(const SlabParams& slab, const RebarLayout& layout);
 
-// The assembled slab: concrete DEs first (in Morton order), then the rebar DEs
-// (bar by bar, in order along each bar).
+// The assembled slab: concrete and rebar DEs together, in Morton order.
 struct SlabModel {
   std::vector<Vec3> centres;
   std::vector<double> radii;
   std::vector<Material> material;
   std::vector<std::uint8_t> fixed;        // within slab.fixed_border_m of a lateral face
-  std::vector<CandidatePair> rebar_pairs;  // consecutive DEs of each bar
+  std::vector<CandidatePair> rebar_pairs;  // consecutive DEs of each bar (first < second)
   Packing packing;                         // the concrete packing around the bars
   std::size_t n_concrete = 0;
   std::size_t n_rebar = 0;
