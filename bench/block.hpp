@@ -37,7 +37,7 @@ inline Simulation bonded_block(std::size_t n_target, bool cohesive = true) {
 
 // Bytes held by the engine's per-DE and per-interaction arrays (capacities).
 struct Footprint {
-  double particle_bytes = 0.0;     // ParticleStore and the per-DE index offsets
+  double particle_bytes = 0.0;     // ParticleStore, the per-DE index offsets and the frozen flags
   double interaction_bytes = 0.0;  // InteractionStore arrays and the second-role index
 };
 
@@ -53,7 +53,8 @@ inline Footprint footprint(const Simulation& sim) {
   f.particle_bytes = capacity_bytes(P.position) + capacity_bytes(P.velocity) + capacity_bytes(P.angular_velocity) +
                      capacity_bytes(P.force) + capacity_bytes(P.torque) + capacity_bytes(P.radius) +
                      capacity_bytes(P.mass) + capacity_bytes(P.material) +
-                     capacity_bytes(P.fixed) + capacity_bytes(s.first_offset) + capacity_bytes(s.second_offset);
+                     capacity_bytes(P.fixed) + capacity_bytes(s.first_offset) + capacity_bytes(s.second_offset) +
+                     static_cast<double>(sim.scratch_bytes());
   f.interaction_bytes = capacity_bytes(s.first) + capacity_bytes(s.second) +
                         capacity_bytes(s.history) + capacity_bytes(s.shear_force) + capacity_bytes(s.moment) +
                         capacity_bytes(s.normal_force) + capacity_bytes(s.second_list);

@@ -71,6 +71,9 @@ class Simulation {
   EnergySnapshot energy_snapshot() const;
   // Elastic energy at the current positions, from scratch (used at t = 0).
   double compute_elastic_energy() const;
+  // Bytes of the per-step arrays beyond the particle and interaction stores
+  // (the frozen flag per DE), for the memory benchmarks.
+  std::size_t scratch_bytes() const { return frozen_.capacity() * sizeof(std::uint8_t); }
   // Number of cohesive links created at t = 0 (concrete and rebar).
   std::size_t initial_link_count() const { return initial_links_; }
 
