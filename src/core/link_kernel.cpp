@@ -4,17 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include "core/target_clones.hpp"
 #include "laws/steel_law.hpp"
 
 namespace demcrete {
-
-// One variant per instruction set, picked by the loader from the processor
-// (GCC function multi-versioning); the default build stays runnable anywhere.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__)
-#define DEMCRETE_TARGET_CLONES __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
-#else
-#define DEMCRETE_TARGET_CLONES
-#endif
 
 DEMCRETE_TARGET_CLONES
 void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {

@@ -17,11 +17,11 @@
 // (laws/contact_law.hpp) when they touch, and the force loop's separated case
 // when they do not, with the same arithmetic.
 //
-// And, when the batch holds some (the bars' DEs come after the concrete, so
-// their links fill batches of their own), the rebar links that have never
-// yielded and stay elastic, unbroken, with their shear and moment inside the
-// limits: steel_link_constants, steel_normal_force, steel_shear_moment and
-// steel_stored_energy (laws/steel_law.hpp) on that branch, in the same order.
+// And, in a second loop run only when the batch holds some, the rebar links
+// that have never yielded and stay elastic, unbroken, with their shear and
+// moment inside the limits: steel_link_constants, steel_normal_force,
+// steel_shear_moment and steel_stored_energy (laws/steel_law.hpp) on that
+// branch, in the same order.
 //
 // What leaves these branches (a link past delta1 or w_t, a link that slides, a
 // link with a history, a rebar link that yields) is marked

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/integrate_kernel.hpp"
 #include "core/link_kernel.hpp"
 #include "core/parallel.hpp"
 #include "laws/concrete_law.hpp"
@@ -310,7 +311,6 @@ double Simulation::plastic_closure_of(std::size_t k) const {
 
 namespace {
 
-
 // What the general path of the force loop takes from the kernel's batch, per interaction.
 struct PairKinematics {
   Vec3 normal;                // n, from i to j
@@ -413,8 +413,8 @@ void Simulation::compute_interaction_forces() {
     // The block's interactions, in store order (by first DE, then second), in
     // batches: the vectorised kernel (core/link_kernel.cpp) computes the
     // kinematics of every interaction of the batch, and the whole step of the
-    // virgin elastic links, of the elastic rebar links and of the frictional contacts whose zero-force
-    // distance is known here; the general path below takes the others. Every sum
+    // virgin elastic links, of the elastic rebar links and of the frictional
+    // contacts; the general path below takes the other links. Every sum
     // is then taken in increasing interaction order, as in one scalar pass: a
     // DE's sum gets its `second` terms from the DEs before it in the block, then
     // its own `first` terms.
@@ -769,55 +769,37 @@ void Simulation::integrate() {
     double max_speed2 = 0.0;
   };
   std::vector<Partial> partial(block_count(P.size()));
+  // The per-DE arithmetic is a vectorised kernel (core/integrate_kernel.cpp);
+  // each DE's energy terms go to a small buffer and are then summed here in DE
+  // order, so every sum is the one of a scalar pass.
+  IntegrateContext context;
+  context.mass = P.mass.data();
+  context.radius = P.radius.data();
+  context.fixed = P.fixed.data();
+  context.force = as_doubles(P.force.data());
+  context.torque = as_doubles(P.torque.data());
+  context.position = as_doubles(P.position.data());
+  context.velocity = as_doubles(P.velocity.data());
+  context.angular_velocity = as_doubles(P.angular_velocity.data());
+  context.gravity[0] = gravity.x(), context.gravity[1] = gravity.y(), context.gravity[2] = gravity.z();
+  context.step = step;
+  context.alpha = alpha;
   for_blocks(P.size(), [&](std::size_t begin, std::size_t end, std::size_t block) {
-  Partial& part = partial[block];
-  auto& acc = part.acc;
-  for (std::size_t p = begin; p < end; ++p) {
-    const double m = P.mass[p], inertia = P.inertia(p);
-    if (P.fixed[p] == kFullyFixed) {
-      // Prescribed motion: the work the boundary does on the system is minus the
-      // power of the forces the system exerts on it.
-      acc[3] -= (P.force[p].dot(P.velocity[p]) + P.torque[p].dot(P.angular_velocity[p])) * step;
-      acc[0] += 0.5 * m * P.velocity[p].squaredNorm() + 0.5 * inertia * P.angular_velocity[p].squaredNorm();
-      P.position[p] += P.velocity[p] * step;
-      part.max_speed2 = std::max(part.max_speed2, P.velocity[p].squaredNorm());
-    } else {
-      const Vec3 force = P.force[p] + m * gravity;
-      const Vec3 v_old = P.velocity[p], w_old = P.angular_velocity[p];
-      // Cundall local damping, per DOF, against the sign of the mid-step velocity estimate (SPEC 2).
-      Vec3 damping_force = Vec3::Zero(), damping_torque = Vec3::Zero();
-      if (alpha > 0.0) {
-        // sign(x) as (x > 0) - (x < 0): the same 1, -1 or 0, without a branch (the
-        // signs of a vibrating packing are as good as random to a branch predictor).
-        auto sign = [](double x) { return static_cast<double>(int(x > 0.0) - int(x < 0.0)); };
-        for (int a = 0; a < 3; ++a) {
-          const double v_est = v_old[a] + 0.5 * step * force[a] / m;
-          const double w_est = w_old[a] + 0.5 * step * P.torque[p][a] / inertia;
-          damping_force[a] = -alpha * std::fabs(force[a]) * sign(v_est);
-          damping_torque[a] = -alpha * std::fabs(P.torque[p][a]) * sign(w_est);
-        }
+    Partial& part = partial[block];
+    auto& acc = part.acc;
+    IntegrateTerms terms;
+    for (std::size_t chunk = begin; chunk < end; chunk += kIntegrateChunk) {
+      const int count = static_cast<int>(std::min(kIntegrateChunk, end - chunk));
+      integrate_chunk(context, chunk, count, terms);
+      // In DE order (adding a zero to a sum that starts at +0 changes no bit).
+      for (int q = 0; q < count; ++q) {
+        acc[0] += terms.kinetic[q];
+        acc[1] -= terms.damping[q];
+        acc[2] += terms.gravity[q];
+        acc[3] -= terms.boundary[q];
+        part.max_speed2 = std::max(part.max_speed2, terms.speed2[q]);
       }
-      Vec3 v_new = v_old + (force + damping_force) * (step / m);
-      if (P.fixed[p] == kAxialPrescribed) {
-        // z prescribed: the constraint cancels the z force; its work on the
-        // system is minus the power of that force.
-        acc[3] -= force.z() * v_old.z() * step;
-        damping_force.z() = 0.0;
-        v_new.z() = v_old.z();
-      }
-      const Vec3 w_new = w_old + (P.torque[p] + damping_torque) * (step / inertia);
-      const Vec3 v_mid = 0.5 * (v_old + v_new), w_mid = 0.5 * (w_old + w_new);
-      // Leapfrog: (1/2) m v(t - dt/2) . v(t + dt/2) is the kinetic energy at t
-      // that the scheme conserves with the potential energy.
-      acc[0] += 0.5 * m * v_old.dot(v_new) + 0.5 * inertia * w_old.dot(w_new);
-      acc[1] -= (damping_force.dot(v_mid) + damping_torque.dot(w_mid)) * step;
-      acc[2] += m * gravity.dot(v_mid) * step;
-      P.velocity[p] = v_new;
-      P.angular_velocity[p] = w_new;
-      P.position[p] += v_new * step;
-      part.max_speed2 = std::max(part.max_speed2, v_new.squaredNorm());
     }
-  }
   });
   std::array<double, 4> sums{};
   double max_speed2 = 0.0;

@@ -336,7 +336,8 @@ const std::vector<Rule<Params>>& param_rules() {
     r.push_back(real("steel.yield_pa", field(&P::steel, &Ste::yield_pa), positive()));
     r.push_back(real("steel.rupture_strain", field(&P::steel, &Ste::rupture_strain), positive()));
     r.push_back(real("steel.density_kg_m3", field(&P::steel, &Ste::density_kg_m3), positive()));
-    r.push_back(real("steel.hardening_ratio", field(&P::steel, &Ste::hardening_ratio), non_negative()));
+    // H = K_n h/(1 - h): h = 1 would divide by zero, h > 1 give a negative H.
+    r.push_back(real("steel.hardening_ratio", field(&P::steel, &Ste::hardening_ratio), closed_open(0.0, 1.0)));
 
     r.push_back(real("missile.mass_kg", field(&P::missile, &Mis::mass_kg), positive()));
     r.push_back(real("missile.diameter_m", field(&P::missile, &Mis::diameter_m), positive()));
