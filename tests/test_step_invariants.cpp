@@ -94,6 +94,48 @@ TEST(StepInvariants, SameBitsWhenTheVerletListIsRebuiltEveryStep) {
   expect_same_bits(lazy, eager);
 }
 
+// The crushed block's bottom layer is fixed at rest (frozen): the links inside it
+// keep zero force, so after a step they are flagged and left out of the force
+// loop (docs/performance.md). Once one of those DEs is set moving they are
+// computed again, with the force of the law.
+TEST(StepInvariants, FrozenPairsAreLeftOutUntilADeMoves) {
+  Simulation sim = crushed_block();
+  sim.initialise();
+  for (int s = 0; s < 5; ++s) sim.step();
+  const InteractionStore& st = sim.interactions;
+  const ParticleStore& P = sim.particles;
+  auto frozen = [&](Index p) {
+    return P.fixed[p] == kFullyFixed && P.velocity[p] == Vec3::Zero() && P.angular_velocity[p] == Vec3::Zero();
+  };
+  std::size_t flagged = 0;
+  for (std::size_t k = 0; k < st.size(); ++k) {
+    const bool at_rest = st.normal_force[k] == 0.0 && st.shear_force[k] == Vec3::Zero() && st.moment[k] == Vec3::Zero();
+    const bool frozen_pair = frozen(st.first[k]) && frozen(st.second[k]);
+    EXPECT_EQ((st.history[k].flags & kFrozenAtRest) != 0, frozen_pair && at_rest) << k;
+    flagged += (st.history[k].flags & kFrozenAtRest) != 0;
+  }
+  ASSERT_GT(flagged, 10u);
+  // Set one bottom DE moving away from a partner along their link at 0.1 m/s
+  // (still fixed: a prescribed motion).
+  std::size_t link = st.size();
+  for (std::size_t k = 0; k < st.size() && link == st.size(); ++k)
+    if ((st.history[k].flags & kFrozenAtRest) && st.history[k].kind == InteractionKind::ConcreteLink) link = k;
+  ASSERT_LT(link, st.size());
+  const Index moving = st.first[link], other = st.second[link];
+  const Vec3 away = (P.position[moving] - P.position[other]).normalized();
+  const double speed = 0.1;
+  sim.particles.velocity[moving] = speed * away;
+  sim.step();  // its force at the positions of t (opening 0), then the DE moves by v dt
+  EXPECT_EQ(st.history[link].flags & kFrozenAtRest, 0);
+  sim.step();  // its force at an opening of v dt
+  EXPECT_EQ(st.history[link].flags & kFrozenAtRest, 0);
+  // By hand: F = K_n u = E R_avg v dt (elastic branch, SPEC 3.1; tension > 0).
+  const double r_avg = 0.5 * (P.radius[moving] + P.radius[other]);
+  const double expected = sim.params.concrete.young_pa * r_avg * speed * sim.dt;
+  EXPECT_GT(expected, 0.0);
+  EXPECT_NEAR(st.normal_force[link], expected, 1e-6 * expected);
+}
+
 // The per-DE index: interactions of DE p as first are [first_offset[p], first_offset[p+1]),
 // as second (with first in an earlier block) the entries of second_list, in increasing order.
 void expect_index_matches(const InteractionStore& st, std::size_t n, std::size_t block) {
