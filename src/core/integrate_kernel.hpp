@@ -31,9 +31,10 @@ struct IntegrateContext {
 // the step takes from it (0 where it takes nothing).
 struct IntegrateTerms {
   double kinetic[kIntegrateChunk];   // (1/2) m v(t - dt/2).v(t + dt/2) + the same for the spin
-  double damping[kIntegrateChunk];   // -(F_d . v_mid + M_d . w_mid) dt, dissipated
-  double gravity[kIntegrateChunk];   // m g . v_mid dt, work of gravity
-  double boundary[kIntegrateChunk];  // power of the forces on a prescribed DE x dt (the boundary does minus it)
+  double damping[kIntegrateChunk];   // (F_d . v_mid + M_d . w_mid) dt: minus what the damping took
+  double gravity[kIntegrateChunk];   // m g . v_mid dt, the work of gravity
+  double boundary[kIntegrateChunk];  // (F . v + M . w) dt of a fully fixed DE, F_z v_z dt of a z-prescribed one:
+                                     // the boundary does minus it
   double speed2[kIntegrateChunk];    // |v(t + dt/2)|^2
 };
 
