@@ -36,7 +36,8 @@ enum LinkFlag : std::uint8_t {
   // A cache of the force loop, not part of the model: both DEs were frozen
   // (fully fixed, at rest) and the interaction's last step gave exact zeros
   // (forces, shear, moment, energies), so while they stay frozen it is skipped
-  // (docs/performance.md). Cleared when the DEs are moved from outside.
+  // (docs/performance.md). Cleared when one of them stops being frozen, and at
+  // the rebuild after DEs were moved from outside the step (request_rebuild).
   kFrozenAtRest = 1u << 4,
 };
 
