@@ -136,6 +136,51 @@ TEST(StepInvariants, FrozenPairsAreLeftOutUntilADeMoves) {
   EXPECT_NEAR(st.normal_force[link], expected, 1e-6 * expected);
 }
 
+// A contact apart with no stored force, shear or moment is left out of the force
+// loop (docs/performance.md); it must still come back with the law's force at the
+// first step where the spheres overlap. Two frictional spheres, off-centre, close
+// in: by hand, F = -K_n (2R - D) with K_n = E R_avg at each step's positions
+// (SPEC 3.4) and exactly 0 while apart, when the velocities do not change. After
+// the rebound the shear they held is released, and they fly apart unchanged.
+TEST(StepInvariants, ContactsApartAreLeftOutAndTouchWithTheLawsForce) {
+  Simulation sim = test::empty_simulation();
+  sim.params.concrete.friction_deg = 30.0;
+  sim.params.simulation.dt_safety = 0.02;
+  const double r = 0.01, young = sim.params.concrete.young_pa;
+  sim.particles.add(Vec3(-0.0103, 0, 0), r, 2400, Material::Concrete, false, Vec3(0.5, 0.05, 0));
+  sim.particles.add(Vec3(0.0103, 0.002, 0), r, 2400, Material::Concrete, false, Vec3(-0.5, -0.05, 0));
+  sim.initialise();
+  ASSERT_EQ(sim.interactions.size(), 1u);  // within the skin from the start
+  const InteractionStore& st = sim.interactions;
+  const ParticleStore& P = sim.particles;
+  int apart_before = 0, touching = 0, apart_after = 0;
+  bool touched = false, sheared = false;
+  for (int s = 0; s < 200000 && apart_after < 50; ++s) {
+    const double distance = (P.position[1] - P.position[0]).norm();
+    const Vec3 v0 = P.velocity[0], v1 = P.velocity[1];
+    sim.step();  // forces at the positions before it
+    ASSERT_EQ(st.size(), 1u);
+    if (distance < 2 * r) {
+      touched = true;
+      ++touching;
+      const double expected = -young * r * (2 * r - distance);
+      ASSERT_NEAR(st.normal_force[0], expected, 1e-9 * std::fabs(expected)) << "step " << s;
+      sheared = sheared || st.shear_force[0].norm() > 0.0;
+    } else {
+      ASSERT_EQ(st.normal_force[0], 0.0) << "step " << s;
+      ASSERT_EQ(st.shear_force[0], Vec3::Zero()) << "step " << s;
+      ASSERT_EQ(P.velocity[0], v0) << "step " << s;
+      ASSERT_EQ(P.velocity[1], v1) << "step " << s;
+      ++(touched ? apart_after : apart_before);
+    }
+  }
+  EXPECT_GT(apart_before, 10);
+  EXPECT_GT(touching, 20);
+  EXPECT_EQ(apart_after, 50);
+  EXPECT_TRUE(sheared);
+  EXPECT_GT(sim.energy.friction, 0.0);  // the shear released at separation, and any sliding
+}
+
 // The per-DE index: interactions of DE p as first are [first_offset[p], first_offset[p+1]),
 // as second (with first in an earlier block) the entries of second_list, in increasing order.
 void expect_index_matches(const InteractionStore& st, std::size_t n, std::size_t block) {

@@ -1,8 +1,10 @@
 #include "core/simulation.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "core/integrate_kernel.hpp"
@@ -331,6 +333,23 @@ inline bool batch_lane_is_zero(const LinkBatch& b, int l) {
   return zero;
 }
 
+// Whether contact k is apart and at rest: no stored shear, moment or normal
+// force (all +0, as a separated contact leaves them), and its centres at least
+// `touch` apart, with the kernel's arithmetic for the distance. Its kernel lane
+// would give kSeparatedContact with every term +0 (no shear to release), so the
+// force loop leaves it out: adding +0 to a sum that starts at +0 changes no bit.
+inline bool contact_apart_at_rest(const InteractionStore& s, const double* x, Index k, double touch) {
+  const auto plus_zero = [](double a) { return std::bit_cast<std::uint64_t>(a) == 0; };
+  const Vec3& f = s.shear_force[k];
+  const Vec3& m = s.moment[k];
+  if (!(plus_zero(s.normal_force[k]) && plus_zero(f[0]) && plus_zero(f[1]) && plus_zero(f[2]) &&
+        plus_zero(m[0]) && plus_zero(m[1]) && plus_zero(m[2])))
+    return false;
+  const Index i = s.first[k], j = s.second[k];
+  const double br0 = x[3 * j] - x[3 * i], br1 = x[3 * j + 1] - x[3 * i + 1], br2 = x[3 * j + 2] - x[3 * i + 2];
+  return std::sqrt(br0 * br0 + br1 * br1 + br2 * br2) >= touch;
+}
+
 inline PairKinematics batch_kinematics(const LinkBatch& b, Index l) {
   auto vec = [l](const double (&a)[3][kLinkBatch]) { return Vec3(a[0][l], a[1][l], a[2][l]); };
   return {vec(b.normal), vec(b.shear), vec(b.moment), vec(b.tangential_increment), vec(b.rotation_increment),
@@ -432,6 +451,12 @@ void Simulation::compute_interaction_forces() {
         if (h.flags & kFrozenAtRest) {
           if (frozen[s.first[k_next]] & frozen[s.second[k_next]]) continue;
           h.flags &= static_cast<std::uint8_t>(~kFrozenAtRest);  // set going again
+        }
+        if (h.kind == InteractionKind::Contact) {
+          const Index i = s.first[k_next], j = s.second[k_next];
+          const double closure = (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k_next) : 0.0;
+          const double touch = contact_distance(h, P.radius[i], P.radius[j], closure);
+          if (contact_apart_at_rest(s, kernel.position, k_next, touch)) continue;
         }
         batch.index[count++] = k_next;
       }
