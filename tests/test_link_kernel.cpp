@@ -163,6 +163,7 @@ TEST(LinkKernel, ContactLanesMatchFrictionalContactBitForBit) {
     const double young = 30e9;
     for (int l = 0; l < kLinkBatch; ++l) {
       k.batch.lane[l] = kSimpleContact;
+      k.batch.has_contact = true;
       const double distance = (k.x[l + 1] - k.x[0]).norm();
       k.batch.touch[l] = l % 4 == 3 ? 0.99 * distance : 1.001 * distance;
       k.batch.contact_young[l] = young;

@@ -9,6 +9,93 @@
 
 namespace demcrete {
 
+namespace {
+
+// The forces and torques of lane l from its normal force f_n, its shear g and
+// moment q after the step: on j, -F n + F_s; torques -(a_i n x F_s + M) on i,
+// M - a_j n x F_s on j. `ok` false keeps what the lane holds.
+[[gnu::always_inline]] inline void set_forces(LinkBatch& b, int l, double f_n, double g0, double g1, double g2, double q0, double q1,
+                       double q2, bool ok = true) {
+  const double n0 = b.normal[0][l], n1 = b.normal[1][l], n2 = b.normal[2][l];
+  const double lever_i = b.lever_i[l], lever_j = b.lever_j[l];
+  const double c0 = n1 * g2 - n2 * g1, c1 = n2 * g0 - n0 * g2, c2 = n0 * g1 - n1 * g0;
+  auto set = [ok, l](double (&a)[3][kLinkBatch], double x0, double x1, double x2) {
+    a[0][l] = ok ? x0 : a[0][l];
+    a[1][l] = ok ? x1 : a[1][l];
+    a[2][l] = ok ? x2 : a[2][l];
+  };
+  set(b.force_on_second, -f_n * n0 + g0, -f_n * n1 + g1, -f_n * n2 + g2);
+  set(b.torque_on_first, -(lever_i * c0 + q0), -(lever_i * c1 + q1), -(lever_i * c2 + q2));
+  set(b.torque_on_second, q0 - lever_j * c0, q1 - lever_j * c1, q2 - lever_j * c2);
+  set(b.shear_after, g0, g1, g2);
+  set(b.moment_after, q0, q1, q2);
+  b.normal_force_after[l] = ok ? f_n : b.normal_force_after[l];
+}
+
+// The kSimpleContact lanes, from the kinematics of the first loop: a frictional
+// contact (frictional_contact, laws/contact_law.hpp), with K_n = E R_avg as
+// contact_kn computes it; its moment stays as stored. Run only for the batches
+// that hold one.
+[[gnu::always_inline]] inline void contact_lanes(const LinkKernelContext& c, LinkBatch& b) {
+  const ConcreteMaterial& m = c.concrete;
+#pragma omp simd
+  for (int l = 0; l < kLinkBatch; ++l) {
+    const double ri = b.radius_i[l], rj = b.radius_j[l], distance = b.distance[l];
+    const double s0 = b.shear[0][l], s1 = b.shear[1][l], s2 = b.shear[2][l];
+    const double ti0 = b.tangential_increment[0][l], ti1 = b.tangential_increment[1][l],
+                 ti2 = b.tangential_increment[2][l];
+    const double contact_kn = b.contact_young[l] * 0.5 * (ri + rj);
+    const double contact_ks = m.ks_over_kn * contact_kn;
+    const bool contact_stiff = contact_ks > 0.0;
+    const double overlap = b.touch[l] - distance;
+    const double contact_force = -contact_kn * overlap;
+    const double friction_limit = -contact_force * m.tan_friction;
+    const double friction_limit2 = friction_limit * friction_limit;
+    const double shear_before2 = s0 * s0 + s1 * s1 + s2 * s2;
+    const bool slips_before = shear_before2 > friction_limit2;
+    const double release = slips_before & contact_stiff
+                               ? 0.5 * (shear_before2 - friction_limit2) / (contact_stiff ? contact_ks : 1.0)
+                               : 0.0;
+    const double shrink = slips_before ? friction_limit / std::sqrt(slips_before ? shear_before2 : 1.0) : 1.0;
+    double sc0 = slips_before ? s0 * shrink : s0;
+    double sc1 = slips_before ? s1 * shrink : s1;
+    double sc2 = slips_before ? s2 * shrink : s2;
+    sc0 -= contact_ks * ti0;
+    sc1 -= contact_ks * ti1;
+    sc2 -= contact_ks * ti2;
+    const double contact_shear = std::sqrt(sc0 * sc0 + sc1 * sc1 + sc2 * sc2);
+    const bool slides = contact_shear > friction_limit;
+    const double slide = slides & contact_stiff
+                             ? friction_limit * (contact_shear - friction_limit) / (contact_stiff ? contact_ks : 1.0)
+                             : 0.0;
+    const double cut = slides ? friction_limit / (slides ? contact_shear : 1.0) : 1.0;
+    sc0 = slides ? sc0 * cut : sc0;
+    sc1 = slides ? sc1 * cut : sc1;
+    sc2 = slides ? sc2 * cut : sc2;
+    const double contact_dissipated = 0.0 + release + slide;
+    const double contact_stored =
+        0.5 * contact_kn * overlap * overlap +
+        (contact_stiff ? 0.5 * (sc0 * sc0 + sc1 * sc1 + sc2 * sc2) / (contact_stiff ? contact_ks : 1.0) : 0.0);
+    // Apart: the stored (unturned) shear slips away, 1/2 |F_s|^2 / K_s.
+    const double stored_shear2 = b.shear_before[0][l] * b.shear_before[0][l] +
+                                 b.shear_before[1][l] * b.shear_before[1][l] +
+                                 b.shear_before[2][l] * b.shear_before[2][l];
+    const bool released = (stored_shear2 > 0.0) & (m.ks_over_kn > 0.0);
+    const double apart_dissipated =
+        released ? 0.5 * stored_shear2 / (released ? m.ks_over_kn * contact_kn : 1.0) : 0.0;
+
+    const bool contact = b.lane[l] == kSimpleContact;
+    const bool apart = distance >= b.touch[l];
+    b.fast[l] = contact ? (apart ? kSeparatedContact : kSimpleContact) : b.fast[l];
+    b.friction[l] = contact ? (apart ? apart_dissipated : contact_dissipated) : b.friction[l];
+    b.stored[l] = contact ? contact_stored : b.stored[l];
+    set_forces(b, l, contact_force, sc0, sc1, sc2, b.moment_before[0][l], b.moment_before[1][l],
+               b.moment_before[2][l], contact);
+  }
+}
+
+}  // namespace
+
 DEMCRETE_TARGET_CLONES
 void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
   const double* const x = c.position;
@@ -151,73 +238,12 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
     const double link_stored = stored_after + 0.5 * (st0 * st0 + st1 * st1 + st2 * st2) * inverse_ks +
                                0.5 * (mt0 * mt0 + mt1 * mt1 + mt2 * mt2) * inverse_kr;
 
-    // A frictional contact (frictional_contact, laws/contact_law.hpp), with
-    // K_n = E R_avg as contact_kn computes it; its moment stays as stored.
-    const double contact_kn = b.contact_young[l] * 0.5 * (ri + rj);
-    const double contact_ks = m.ks_over_kn * contact_kn;
-    const bool contact_stiff = contact_ks > 0.0;
-    const double overlap = b.touch[l] - distance;
-    const double contact_force = -contact_kn * overlap;
-    const double friction_limit = -contact_force * m.tan_friction;
-    const double friction_limit2 = friction_limit * friction_limit;
-    const double shear_before2 = s0 * s0 + s1 * s1 + s2 * s2;
-    const bool slips_before = shear_before2 > friction_limit2;
-    const double release = slips_before & contact_stiff
-                               ? 0.5 * (shear_before2 - friction_limit2) / (contact_stiff ? contact_ks : 1.0)
-                               : 0.0;
-    const double shrink = slips_before ? friction_limit / std::sqrt(slips_before ? shear_before2 : 1.0) : 1.0;
-    double sc0 = slips_before ? s0 * shrink : s0;
-    double sc1 = slips_before ? s1 * shrink : s1;
-    double sc2 = slips_before ? s2 * shrink : s2;
-    sc0 -= contact_ks * ti0;
-    sc1 -= contact_ks * ti1;
-    sc2 -= contact_ks * ti2;
-    const double contact_shear = std::sqrt(sc0 * sc0 + sc1 * sc1 + sc2 * sc2);
-    const bool slides = contact_shear > friction_limit;
-    const double slide = slides & contact_stiff
-                             ? friction_limit * (contact_shear - friction_limit) / (contact_stiff ? contact_ks : 1.0)
-                             : 0.0;
-    const double cut = slides ? friction_limit / (slides ? contact_shear : 1.0) : 1.0;
-    sc0 = slides ? sc0 * cut : sc0;
-    sc1 = slides ? sc1 * cut : sc1;
-    sc2 = slides ? sc2 * cut : sc2;
-    const double contact_dissipated = 0.0 + release + slide;
-    const double contact_stored =
-        0.5 * contact_kn * overlap * overlap +
-        (contact_stiff ? 0.5 * (sc0 * sc0 + sc1 * sc1 + sc2 * sc2) / (contact_stiff ? contact_ks : 1.0) : 0.0);
-    // Apart: the stored (unturned) shear slips away, 1/2 |F_s|^2 / K_s.
-    const double stored_shear2 = b.shear_before[0][l] * b.shear_before[0][l] +
-                                 b.shear_before[1][l] * b.shear_before[1][l] +
-                                 b.shear_before[2][l] * b.shear_before[2][l];
-    const bool released = (stored_shear2 > 0.0) & (m.ks_over_kn > 0.0);
-    const double apart_dissipated =
-        released ? 0.5 * stored_shear2 / (released ? m.ks_over_kn * contact_kn : 1.0) : 0.0;
-
-    const bool contact = b.lane[l] == kSimpleContact;
-    const bool apart = distance >= b.touch[l];
-    b.fast[l] = contact ? (apart ? kSeparatedContact : kSimpleContact) : (ok ? kVirginLink : kGeneralLane);
-    b.friction[l] = apart ? apart_dissipated : contact_dissipated;
-    b.stored[l] = contact ? contact_stored : link_stored;
-    const double f_n = contact ? contact_force : force;
-    // The lane's shear and moment after the step (g, q) and its normal force.
-    const double g0 = contact ? sc0 : st0, g1 = contact ? sc1 : st1, g2 = contact ? sc2 : st2;
-    const double q0 = contact ? b.moment_before[0][l] : mt0, q1 = contact ? b.moment_before[1][l] : mt1,
-                 q2 = contact ? b.moment_before[2][l] : mt2;
-    // Forces: on j, -F n + F_s; torques -(a_i n x F_s + M) on i, M - a_j n x F_s on j.
-    const double c0 = n1 * g2 - n2 * g1, c1 = n2 * g0 - n0 * g2, c2 = n0 * g1 - n1 * g0;
-    b.force_on_second[0][l] = -f_n * n0 + g0;
-    b.force_on_second[1][l] = -f_n * n1 + g1;
-    b.force_on_second[2][l] = -f_n * n2 + g2;
-    b.torque_on_first[0][l] = -(lever_i * c0 + q0);
-    b.torque_on_first[1][l] = -(lever_i * c1 + q1);
-    b.torque_on_first[2][l] = -(lever_i * c2 + q2);
-    b.torque_on_second[0][l] = q0 - lever_j * c0;
-    b.torque_on_second[1][l] = q1 - lever_j * c1;
-    b.torque_on_second[2][l] = q2 - lever_j * c2;
-    b.shear_after[0][l] = g0, b.shear_after[1][l] = g1, b.shear_after[2][l] = g2;
-    b.moment_after[0][l] = q0, b.moment_after[1][l] = q1, b.moment_after[2][l] = q2;
-    b.normal_force_after[l] = f_n;
+    b.fast[l] = ok ? kVirginLink : kGeneralLane;
+    b.friction[l] = 0.0;  // (a link's dissipation is in `plastic`)
+    b.stored[l] = link_stored;
+    set_forces(b, l, force, st0, st1, st2, mt0, mt1, mt2);
   }
+  if (b.has_contact) contact_lanes(c, b);
   if (!b.has_rebar) return;
 
   // Rebar links (SPEC 3.6) that have never yielded, from the kinematics above.
@@ -268,20 +294,7 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
     const double stored = stored_after + 0.5 * (st0 * st0 + st1 * st1 + st2 * st2) * inverse_ks +
                           0.5 * (mt0 * mt0 + mt1 * mt1 + mt2 * mt2) * inverse_kr;
     // Forces and torques, as for the other lanes.
-    const double n0 = b.normal[0][l], n1 = b.normal[1][l], n2 = b.normal[2][l];
-    const double c0 = n1 * st2 - n2 * st1, c1 = n2 * st0 - n0 * st2, c2 = n0 * st1 - n1 * st0;
-    const double lever_i = b.lever_i[l], lever_j = b.lever_j[l];
-    auto set = [ok, l](double (&a)[3][kLinkBatch], double x0, double x1, double x2) {
-      a[0][l] = ok ? x0 : a[0][l];
-      a[1][l] = ok ? x1 : a[1][l];
-      a[2][l] = ok ? x2 : a[2][l];
-    };
-    set(b.force_on_second, -trial * n0 + st0, -trial * n1 + st1, -trial * n2 + st2);
-    set(b.torque_on_first, -(lever_i * c0 + mt0), -(lever_i * c1 + mt1), -(lever_i * c2 + mt2));
-    set(b.torque_on_second, mt0 - lever_j * c0, mt1 - lever_j * c1, mt2 - lever_j * c2);
-    set(b.shear_after, st0, st1, st2);
-    set(b.moment_after, mt0, mt1, mt2);
-    b.normal_force_after[l] = ok ? trial : b.normal_force_after[l];
+    set_forces(b, l, trial, st0, st1, st2, mt0, mt1, mt2, ok);
     b.plastic[l] = ok ? normal_dissipated + 0.0 : b.plastic[l];
     b.stored[l] = ok ? stored : b.stored[l];
     b.fast[l] = ok ? kElasticRebar : b.fast[l];

@@ -74,6 +74,7 @@ struct LinkBatch {
   // Filled by the caller: the interaction and its state before the step.
   int count = 0;
   bool has_rebar = false;           // some lane is kElasticRebar: the kernel runs the rebar law too
+  bool has_contact = false;         // some lane is kSimpleContact: the kernel runs the contact law too
   Index index[kLinkBatch];          // the interactions (store indices, increasing)
   Index first[kLinkBatch];          // DE i
   Index second[kLinkBatch];         // DE j

@@ -333,21 +333,19 @@ inline bool batch_lane_is_zero(const LinkBatch& b, int l) {
   return zero;
 }
 
-// Whether contact k is apart and at rest: no stored shear, moment or normal
-// force (all +0, as a separated contact leaves them), and its centres at least
-// `touch` apart, with the kernel's arithmetic for the distance. Its kernel lane
-// would give kSeparatedContact with every term +0 (no shear to release), so the
-// force loop leaves it out: adding +0 to a sum that starts at +0 changes no bit.
-inline bool contact_apart_at_rest(const InteractionStore& s, const double* x, Index k, double touch) {
-  const auto plus_zero = [](double a) { return std::bit_cast<std::uint64_t>(a) == 0; };
-  const Vec3& f = s.shear_force[k];
-  const Vec3& m = s.moment[k];
-  if (!(plus_zero(s.normal_force[k]) && plus_zero(f[0]) && plus_zero(f[1]) && plus_zero(f[2]) &&
-        plus_zero(m[0]) && plus_zero(m[1]) && plus_zero(m[2])))
-    return false;
-  const Index i = s.first[k], j = s.second[k];
+// Whether the contact staged in lane l is apart and at rest: no stored shear,
+// moment or normal force (all +0, as a separated contact leaves them), and its
+// centres at least `touch` apart, with the kernel's arithmetic for the
+// distance. Its kernel lane would give kSeparatedContact with every term +0 (no
+// shear to release), so the force loop leaves it out: adding +0 to a sum that
+// starts at +0 changes no bit. (Without branches: it is computed for every lane.)
+inline bool contact_apart_at_rest(const LinkBatch& b, int l, const double* x) {
+  const auto bits = [](double a) { return std::bit_cast<std::uint64_t>(a); };
+  std::uint64_t any = bits(b.normal_force_before[l]);
+  for (int a = 0; a < 3; ++a) any |= bits(b.shear_before[a][l]) | bits(b.moment_before[a][l]);
+  const Index i = b.first[l], j = b.second[l];
   const double br0 = x[3 * j] - x[3 * i], br1 = x[3 * j + 1] - x[3 * i + 1], br2 = x[3 * j + 2] - x[3 * i + 2];
-  return std::sqrt(br0 * br0 + br1 * br1 + br2 * br2) >= touch;
+  return (any == 0) & (std::sqrt(br0 * br0 + br1 * br1 + br2 * br2) >= b.touch[l]);
 }
 
 inline PairKinematics batch_kinematics(const LinkBatch& b, Index l) {
@@ -445,55 +443,61 @@ void Simulation::compute_interaction_forces() {
     const Index k_stop = s.first_offset[end];
     Index k_next = s.first_offset[begin];
     while (k_next < k_stop) {
+      // Each interaction is staged into lane `count`, which advances only when it
+      // is kept: no branch on the kind, whose mix is unpredictable.
       int count = 0;
+      bool has_rebar = false, has_contact = false;
       for (; k_next < k_stop && count < kLinkBatch; ++k_next) {
-        LinkHistory& h = s.history[k_next];
+        const Index k = k_next;
+        LinkHistory& h = s.history[k];
+        const Index i = s.first[k], j = s.second[k];
         if (h.flags & kFrozenAtRest) {
-          if (frozen[s.first[k_next]] & frozen[s.second[k_next]]) continue;
+          if (frozen[i] & frozen[j]) continue;
           h.flags &= static_cast<std::uint8_t>(~kFrozenAtRest);  // set going again
         }
-        if (h.kind == InteractionKind::Contact) {
-          const Index i = s.first[k_next], j = s.second[k_next];
-          const double closure = (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k_next) : 0.0;
-          const double touch = contact_distance(h, P.radius[i], P.radius[j], closure);
-          if (contact_apart_at_rest(s, kernel.position, k_next, touch)) continue;
-        }
-        batch.index[count++] = k_next;
-      }
-      if (count == 0) break;
-      batch.count = count;
-      batch.has_rebar = false;
-      for (int l = 0; l < kLinkBatch; ++l) {
-        // Lanes past the end repeat the batch's first interaction, as inactive lanes.
-        const Index k = batch.index[l < count ? l : 0];
-        const LinkHistory& h = s.history[k];
-        batch.first[l] = s.first[k];
-        batch.second[l] = s.second[k];
+        const int l = count;
+        batch.index[l] = k;
+        batch.first[l] = i;
+        batch.second[l] = j;
         batch.d_init[l] = h.d_init;
-        batch.lane[l] = kGeneralLane;
-        batch.touch[l] = 0.0;  // (unused unless kSimpleContact)
-        batch.contact_young[l] = 1.0;
-        if (l < batch.count) {
-          if (h.kind == InteractionKind::ConcreteLink && h.state == LinkState::Elastic && h.max_closure == 0.0 &&
-              h.max_opening == 0.0) {
-            batch.lane[l] = kVirginLink;
-          } else if (h.kind == InteractionKind::SteelLink && h.state == LinkState::Elastic && h.max_closure == 0.0) {
-            batch.lane[l] = kElasticRebar;
-            batch.has_rebar = true;
-          } else if (h.kind == InteractionKind::Contact) {
-            // A broken link that was compacted touches again at D_init - delta_p.
-            const Index i = batch.first[l], j = batch.second[l];
-            const double closure = (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0;
-            batch.lane[l] = kSimpleContact;
-            batch.touch[l] = contact_distance(h, P.radius[i], P.radius[j], closure);
-            batch.contact_young[l] = contact_young(i, j);
-          }
-        }
         for (int a = 0; a < 3; ++a) {
           batch.shear_before[a][l] = s.shear_force[k][a];
           batch.moment_before[a][l] = s.moment[k][a];
         }
         batch.normal_force_before[l] = s.normal_force[k];
+        const bool elastic = h.state == LinkState::Elastic;
+        const bool virgin = (h.kind == InteractionKind::ConcreteLink) & elastic & (h.max_closure == 0.0) &
+                            (h.max_opening == 0.0);
+        const bool rebar = (h.kind == InteractionKind::SteelLink) & elastic & (h.max_closure == 0.0);
+        const bool contact = h.kind == InteractionKind::Contact;
+        // A broken link that was compacted touches again at D_init - delta_p (rare).
+        const double closure =
+            contact & ((h.flags & kWasCohesive) != 0) & (h.max_closure > 0.0) ? plastic_closure_of(k) : 0.0;
+        batch.touch[l] = contact_distance(h, P.radius[i], P.radius[j], closure);
+        batch.contact_young[l] = contact_young(i, j);
+        batch.lane[l] = virgin ? kVirginLink : rebar ? kElasticRebar : contact ? kSimpleContact : kGeneralLane;
+        const bool left_out = contact && contact_apart_at_rest(batch, l, kernel.position);
+        count += !left_out;
+        has_rebar |= rebar;
+        has_contact |= contact & !left_out;
+      }
+      if (count == 0) break;
+      batch.count = count;
+      batch.has_rebar = has_rebar;
+      batch.has_contact = has_contact;
+      // Lanes past the end repeat the batch's first interaction, as inactive lanes.
+      for (int l = count; l < kLinkBatch; ++l) {
+        batch.first[l] = batch.first[0];
+        batch.second[l] = batch.second[0];
+        batch.d_init[l] = batch.d_init[0];
+        for (int a = 0; a < 3; ++a) {
+          batch.shear_before[a][l] = batch.shear_before[a][0];
+          batch.moment_before[a][l] = batch.moment_before[a][0];
+        }
+        batch.normal_force_before[l] = batch.normal_force_before[0];
+        batch.touch[l] = batch.touch[0];
+        batch.contact_young[l] = batch.contact_young[0];
+        batch.lane[l] = kGeneralLane;
       }
       link_batch_kernel(kernel, batch);
       for (int l = 0; l < count; ++l) {
