@@ -92,12 +92,20 @@ void find_pairs(const std::vector<Vec3>& position, const std::vector<double>& ra
       partners.clear();
       const Vec3& xi = position[i];
       const double ri = radius[i];
-      const long ci = g.cell_coord(xi.x(), g.origin.x(), g.nx);
-      const long cj = g.cell_coord(xi.y(), g.origin.y(), g.ny);
-      const long ck = g.cell_coord(xi.z(), g.origin.z(), g.nz);
-      for (long k = std::max(0L, ck - 1); k <= std::min(g.nz - 1, ck + 1); ++k)
-        for (long j = std::max(0L, cj - 1); j <= std::min(g.ny - 1, cj + 1); ++j)
-          for (long ii = std::max(0L, ci - 1); ii <= std::min(g.nx - 1, ci + 1); ++ii) {
+      // Every partner lies within i's largest reach (its radius with the
+      // largest one), at most a cell edge: only the cells that this box
+      // overlaps, which for a small DE are often fewer than 27 (floor and the
+      // clamp are monotonic, so a partner's cell is always among them).
+      const double reach_i = range_factor * (ri + r_max) + margin;
+      const long i0 = g.cell_coord(xi.x() - reach_i, g.origin.x(), g.nx);
+      const long i1 = g.cell_coord(xi.x() + reach_i, g.origin.x(), g.nx);
+      const long j0 = g.cell_coord(xi.y() - reach_i, g.origin.y(), g.ny);
+      const long j1 = g.cell_coord(xi.y() + reach_i, g.origin.y(), g.ny);
+      const long k0 = g.cell_coord(xi.z() - reach_i, g.origin.z(), g.nz);
+      const long k1 = g.cell_coord(xi.z() + reach_i, g.origin.z(), g.nz);
+      for (long k = k0; k <= k1; ++k)
+        for (long j = j0; j <= j1; ++j)
+          for (long ii = i0; ii <= i1; ++ii) {
             const long c = (k * g.ny + j) * g.nx + ii;
             for (Index m = g.cell_start[c]; m < g.cell_start[c + 1]; ++m) {
               const Index p = g.members[m];
