@@ -161,9 +161,9 @@ TEST(LinkKernel, ContactLanesMatchFrictionalContactBitForBit) {
   for (double shear_scale : {1.0, 1e7}) {
     KernelCase k(0.0, shear_scale, 6);
     const double young = 30e9;
+    k.batch.has_contact = true;
     for (int l = 0; l < kLinkBatch; ++l) {
       k.batch.lane[l] = kSimpleContact;
-      k.batch.has_contact = true;
       const double distance = (k.x[l + 1] - k.x[0]).norm();
       k.batch.touch[l] = l % 4 == 3 ? 0.99 * distance : 1.001 * distance;
       k.batch.contact_young[l] = young;

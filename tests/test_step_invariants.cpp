@@ -209,12 +209,23 @@ TEST(StepInvariants, PerDeIndexMatchesTheStore) {
   Simulation sim = crushed_block();
   sim.initialise();
   for (int s = 0; s < 200; ++s) sim.step();
-  expect_index_matches(sim.interactions, sim.particles.size(), 1024);
+  const std::size_t n = sim.particles.size();
+  expect_index_matches(sim.interactions, n, Simulation::force_block_size(n));
   // The same store indexed with blocks of 4 DEs, so that many pairs cross.
   InteractionStore st = sim.interactions;
   st.build_adjacency(sim.particles.size(), 4);
   EXPECT_GT(st.second_list.size(), st.size() / 2);
   expect_index_matches(st, sim.particles.size(), 4);
+}
+
+// By hand: about n / 32 rounded up to a power of two, from 64 to 1,024.
+TEST(StepInvariants, ForceBlockFollowsTheDeCount) {
+  EXPECT_EQ(Simulation::force_block_size(1), 64u);
+  EXPECT_EQ(Simulation::force_block_size(2301), 128u);   // 2332 / 32 = 72 -> 128: 18 blocks
+  EXPECT_EQ(Simulation::force_block_size(4096), 128u);   // 4127 / 32 = 128
+  EXPECT_EQ(Simulation::force_block_size(4097), 256u);
+  EXPECT_EQ(Simulation::force_block_size(20000), 1024u);  // 625 -> 1024
+  EXPECT_EQ(Simulation::force_block_size(320000), 1024u);
 }
 
 // By hand: DEs 0..5 in blocks of 2 ({0,1}, {2,3}, {4,5}).

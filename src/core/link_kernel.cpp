@@ -14,8 +14,8 @@ namespace {
 // The forces and torques of lane l from its normal force f_n, its shear g and
 // moment q after the step: on j, -F n + F_s; torques -(a_i n x F_s + M) on i,
 // M - a_j n x F_s on j. `ok` false keeps what the lane holds.
-[[gnu::always_inline]] inline void set_forces(LinkBatch& b, int l, double f_n, double g0, double g1, double g2, double q0, double q1,
-                       double q2, bool ok = true) {
+[[gnu::always_inline]] inline void set_forces(LinkBatch& b, int l, double f_n, double g0, double g1, double g2,
+                                              double q0, double q1, double q2, bool ok = true) {
   const double n0 = b.normal[0][l], n1 = b.normal[1][l], n2 = b.normal[2][l];
   const double lever_i = b.lever_i[l], lever_j = b.lever_j[l];
   const double c0 = n1 * g2 - n2 * g1, c1 = n2 * g0 - n0 * g2, c2 = n0 * g1 - n1 * g0;

@@ -16,12 +16,12 @@
 
 namespace demcrete {
 
-namespace {
-// DEs per block of the force loop: small enough to balance the threads, large
-// enough to amortise the per-block energy partial sums. Fixed (not derived from
-// the thread count), so the energy sums are the same with any number of threads.
-constexpr std::size_t kForceBlock = 1024;
-}  // namespace
+std::size_t Simulation::force_block_size(std::size_t n) {
+  // Small enough to balance the threads (32 blocks or more below 32,768 DEs),
+  // large enough to amortise the per-block energy partial sums and to keep most
+  // links inside a block (the gather takes the others).
+  return std::clamp<std::size_t>(std::bit_ceil((n + 31) / 32), 64, kMaxForceBlock);
+}
 
 double EnergySnapshot::balance_error() const {
   const double now = kinetic + elastic + ledger.dissipated();
@@ -227,7 +227,7 @@ void Simulation::rebuild_neighbours() {
   merge_array(s.shear_force, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.moment, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.normal_force, [](std::size_t) { return 0.0; });
-  interactions.build_adjacency(particles.size(), kForceBlock);
+  interactions.build_adjacency(particles.size(), force_block_size(particles.size()));
 
   rebuild_body_contacts();
   // The candidate buffer is not kept between builds (8 bytes per pair: it
@@ -338,7 +338,7 @@ inline bool batch_lane_is_zero(const LinkBatch& b, int l) {
 // centres at least `touch` apart, with the kernel's arithmetic for the
 // distance. Its kernel lane would give kSeparatedContact with every term +0 (no
 // shear to release), so the force loop leaves it out: adding +0 to a sum that
-// starts at +0 changes no bit. (Without branches: it is computed for every lane.)
+// starts at +0 changes no bit.
 inline bool contact_apart_at_rest(const LinkBatch& b, int l, const double* x) {
   const auto bits = [](double a) { return std::bit_cast<std::uint64_t>(a); };
   std::uint64_t any = bits(b.normal_force_before[l]);
@@ -412,17 +412,18 @@ void Simulation::compute_interaction_forces() {
       frozen_[p] = P.fixed[p] == kFullyFixed && P.velocity[p] == Vec3::Zero() && P.angular_velocity[p] == Vec3::Zero();
   });
   const std::uint8_t* const frozen = frozen_.data();
-  std::vector<std::array<double, 4>> partial(block_count(n, kForceBlock));
+  const std::size_t force_block = force_block_size(n);
+  std::vector<std::array<double, 4>> partial(block_count(n, force_block));
   // Threads take runs of blocks of about equal time at the last step (at the
   // first, of equal interaction counts).
-  for_blocks_timed(n, kForceBlock, s.first_offset, force_block_seconds_,
+  for_blocks_timed(n, force_block, s.first_offset, force_block_seconds_,
                    [&](std::size_t begin, std::size_t end, std::size_t block) {
     std::array<double, 4> dissipated{};  // friction, plastic, rupture, stored
     // Each DE's sum over the interactions of which it is `first`, and over those of
     // which it is `second` whose `first` is in the block too; gather_forces adds
     // the rest. With the DEs in a spatial order most links stay within a block,
     // and the gather need not recompute their frame.
-    std::array<Vec3, kForceBlock> block_force, block_torque;
+    std::array<Vec3, kMaxForceBlock> block_force, block_torque;
     for (std::size_t q = 0; q < end - begin; ++q) {
       block_force[q].setZero();
       block_torque[q].setZero();
@@ -444,7 +445,9 @@ void Simulation::compute_interaction_forces() {
     Index k_next = s.first_offset[begin];
     while (k_next < k_stop) {
       // Each interaction is staged into lane `count`, which advances only when it
-      // is kept: no branch on the kind, whose mix is unpredictable.
+      // is kept. The lane is filled whatever the kind, whose mix is unpredictable,
+      // without a branch on it; only a contact's distance test is behind one (in
+      // every lane it made the loop slower: docs/performance.md).
       int count = 0;
       bool has_rebar = false, has_contact = false;
       for (; k_next < k_stop && count < kLinkBatch; ++k_next) {
@@ -732,7 +735,7 @@ void Simulation::gather_forces() {
   ParticleStore& P = particles;
   // Threads take runs of blocks of about equal time at the last step (at the
   // first, of equal second-role counts).
-  for_blocks_timed(P.size(), kForceBlock, s.second_offset, gather_block_seconds_,
+  for_blocks_timed(P.size(), force_block_size(P.size()), s.second_offset, gather_block_seconds_,
                    [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t p = begin; p < end; ++p) {
       Vec3 force = P.force[p], torque = P.torque[p];

@@ -76,6 +76,12 @@ class Simulation {
   std::size_t scratch_bytes() const { return frozen_.capacity() * sizeof(std::uint8_t); }
   // Number of cohesive links created at t = 0 (concrete and rebar).
   std::size_t initial_link_count() const { return initial_links_; }
+  // DEs per block of the force loop and the gather, for n DEs: a power of two
+  // from 64 to kMaxForceBlock, about n / 32, so that a small specimen still has
+  // enough blocks for two threads to share. A function of n only, never of the
+  // thread count: it fixes the summation order (docs/performance.md).
+  static constexpr std::size_t kMaxForceBlock = 1024;
+  static std::size_t force_block_size(std::size_t n);
 
   // Rebar links to create at t = 0 (pairs of DE indices, first < second), set by
   // the slab builder. When empty, steel DEs whose centres are within 1e-6 of
