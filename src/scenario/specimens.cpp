@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "build/packing.hpp"
+#include "build/spatial_order.hpp"
 #include "scenario/scenarios.hpp"
 
 namespace demcrete {
@@ -45,7 +46,23 @@ Packing specimen_packing(const Params& p, PackingShape shape, const Vec3& size) 
   spec.seed = static_cast<std::uint64_t>(p.simulation.seed);
   spec.target_fraction = p.packing.solid_fraction;
   spec.cylinder_wall = p.packing.cylinder_wall;
-  return cached_packing(spec, default_packing_cache());
+  Packing packing = cached_packing(spec, default_packing_cache());
+  // The packing lists its DEs by radius, largest first: in Morton order of cells
+  // R_min wide instead, as the slab's, DEs close in space get close indices, so
+  // that most links lie inside one force block and the gather has few to add
+  // (docs/performance.md).
+  const std::vector<std::size_t> order = morton_order(packing.centres, spec.r_min_m);
+  std::vector<Vec3> centres;
+  std::vector<double> radii;
+  centres.reserve(order.size());
+  radii.reserve(order.size());
+  for (std::size_t k : order) {
+    centres.push_back(packing.centres[k]);
+    radii.push_back(packing.radii[k]);
+  }
+  packing.centres = std::move(centres);
+  packing.radii = std::move(radii);
+  return packing;
 }
 
 void add_concrete(Simulation& sim, const Packing& packing) {
