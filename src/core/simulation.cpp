@@ -17,7 +17,7 @@
 namespace demcrete {
 
 std::size_t Simulation::force_block_size(std::size_t n) {
-  // Small enough to balance the threads (32 blocks or more below 32,768 DEs),
+  // Small enough to balance the threads (16 to 32 blocks from 1,024 to 32,768 DEs),
   // large enough to amortise the per-block energy partial sums and to keep most
   // links inside a block (the gather takes the others).
   return std::clamp<std::size_t>(std::bit_ceil((n + 31) / 32), 64, kMaxForceBlock);
