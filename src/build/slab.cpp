@@ -123,11 +123,11 @@ SlabModel build_slab(const SlabParams& slab, const RebarParams& rebar, const Pac
   m.n_concrete = nc;
   m.n_rebar = nb;
   const std::vector<std::size_t> order = morton_order(centres, pp.r_min_m);
+  m.centres = permuted(centres, order);
+  m.radii = permuted(radii, order);
   std::vector<Index> position(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) {
     position[order[k]] = static_cast<Index>(k);
-    m.centres.push_back(centres[order[k]]);
-    m.radii.push_back(radii[order[k]]);
     m.material.push_back(order[k] < nc ? Material::Concrete : Material::Steel);
   }
   for (CandidatePair& c : m.rebar_pairs) {

@@ -16,4 +16,13 @@ namespace demcrete {
 // depends only on the points and the edge (no threads, no ties left open).
 std::vector<std::size_t> morton_order(const std::vector<Vec3>& points, double cell_m);
 
+// values rearranged by an order such as morton_order's: result[k] = values[order[k]].
+template <class T>
+std::vector<T> permuted(const std::vector<T>& values, const std::vector<std::size_t>& order) {
+  std::vector<T> out;
+  out.reserve(order.size());
+  for (std::size_t k : order) out.push_back(values[k]);
+  return out;
+}
+
 }  // namespace demcrete

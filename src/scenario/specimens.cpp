@@ -52,16 +52,8 @@ Packing specimen_packing(const Params& p, PackingShape shape, const Vec3& size) 
   // that most links lie inside one force block and the gather has few to add
   // (docs/performance.md).
   const std::vector<std::size_t> order = morton_order(packing.centres, spec.r_min_m);
-  std::vector<Vec3> centres;
-  std::vector<double> radii;
-  centres.reserve(order.size());
-  radii.reserve(order.size());
-  for (std::size_t k : order) {
-    centres.push_back(packing.centres[k]);
-    radii.push_back(packing.radii[k]);
-  }
-  packing.centres = std::move(centres);
-  packing.radii = std::move(radii);
+  packing.centres = permuted(packing.centres, order);
+  packing.radii = permuted(packing.radii, order);
   return packing;
 }
 
