@@ -142,6 +142,9 @@ TEST(StepInvariants, FrozenPairsAreLeftOutUntilADeMoves) {
 // in: by hand, F = -K_n (2R - D) with K_n = E R_avg at each step's positions
 // (SPEC 3.4) and exactly 0 while apart, when the velocities do not change. After
 // the rebound the shear they held is released, and they fly apart unchanged.
+// Both DEs move, so the gap closes twice as fast as the largest displacement
+// grows: a contact left asleep until that displacement reached its whole gap,
+// rather than half of it, would miss its first overlapping steps (checked).
 TEST(StepInvariants, ContactsApartAreLeftOutAndTouchWithTheLawsForce) {
   Simulation sim = test::empty_simulation();
   sim.params.concrete.friction_deg = 30.0;

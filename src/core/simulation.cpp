@@ -51,6 +51,7 @@ void Simulation::initialise() {
   // Default skin 1.0 R_min: measured on the reference impact (docs/model.md).
   const double length = n > 0 ? r_min : 1.0;
   skin_ = params.simulation.skin_m > 0.0 ? params.simulation.skin_m : 1.0 * length;
+  wake_unit_ = 0.5 * skin_ / 65535.0;
   rebuild_neighbours();
   // The time step counts as contacts the pairs within 0.3 R_min of touching,
   // whatever the skin, so that the skin changes nothing in a run.
@@ -228,6 +229,7 @@ void Simulation::rebuild_neighbours() {
   merge_array(s.moment, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.normal_force, [](std::size_t) { return 0.0; });
   interactions.build_adjacency(particles.size(), force_block_size(particles.size()));
+  apart_wake_.assign(total, 0);  // the displacements restart from 0
 
   rebuild_body_contacts();
   // The candidate buffer is not kept between builds (8 bytes per pair: it
@@ -333,19 +335,32 @@ inline bool batch_lane_is_zero(const LinkBatch& b, int l) {
   return zero;
 }
 
-// Whether the contact staged in lane l is apart and at rest: no stored shear,
-// moment or normal force (all +0, as a separated contact leaves them), and its
-// centres at least `touch` apart, with the kernel's arithmetic for the
-// distance. Its kernel lane would give kSeparatedContact with every term +0 (no
-// shear to release), so the force loop leaves it out: adding +0 to a sum that
-// starts at +0 changes no bit.
-inline bool contact_apart_at_rest(const LinkBatch& b, int l, const double* x) {
+// For the contact staged in lane l: its gap D - touch >= 0 if it is apart and at
+// rest, with no stored shear, moment or normal force (all +0, as a separated
+// contact leaves them) and its centres at least `touch` apart, with the
+// kernel's arithmetic for the distance; -1 otherwise. Its kernel lane would give
+// kSeparatedContact with every term +0 (no shear to release), so the force loop
+// leaves it out: adding +0 to a sum that starts at +0 changes no bit. (D - touch
+// >= 0 exactly when D >= touch.)
+inline double contact_apart_at_rest_gap(const LinkBatch& b, int l, const double* x) {
   const auto bits = [](double a) { return std::bit_cast<std::uint64_t>(a); };
   std::uint64_t any = bits(b.normal_force_before[l]);
   for (int a = 0; a < 3; ++a) any |= bits(b.shear_before[a][l]) | bits(b.moment_before[a][l]);
   const Index i = b.first[l], j = b.second[l];
   const double br0 = x[3 * j] - x[3 * i], br1 = x[3 * j + 1] - x[3 * i + 1], br2 = x[3 * j + 2] - x[3 * i + 2];
-  return (any == 0) & (std::sqrt(br0 * br0 + br1 * br1 + br2 * br2) >= b.touch[l]);
+  const double gap = std::sqrt(br0 * br0 + br1 * br1 + br2 * br2) - b.touch[l];
+  return any == 0 && gap >= 0.0 ? gap : -1.0;
+}
+
+// The wake level (Simulation::apart_wake_) of a contact apart at rest with gap
+// `gap` while the largest displacement since the build is `displacement`: until
+// that bound reaches displacement + gap/2, each DE moves at most gap/2 more, so
+// the centres cannot close in by the gap. Rounded down, less a margin of 1e-9 of
+// the zero-force distance and one unit for the round-off of the distances, of the
+// displacement bound and of the division; 0 (not asleep) when nothing is left.
+inline std::uint16_t apart_wake_level(double gap, double touch, double displacement, double unit) {
+  const double units = (displacement + 0.5 * gap - 1e-9 * touch) / unit - 1.0;
+  return units >= 65535.0 ? std::uint16_t{65535} : units >= 1.0 ? static_cast<std::uint16_t>(units) : std::uint16_t{0};
 }
 
 inline PairKinematics batch_kinematics(const LinkBatch& b, Index l) {
@@ -405,13 +420,11 @@ void Simulation::compute_interaction_forces() {
   kernel.inverse_ks_over_kn = inverse_ks_over_kn;
   kernel.inverse_beta = inverse_beta;
   kernel.steel = params.steel;
-  // Frozen DEs: fully fixed with no velocity and no spin (they do not move).
-  frozen_.resize(n);
-  for_blocks(n, [&](std::size_t begin, std::size_t end, std::size_t) {
-    for (std::size_t p = begin; p < end; ++p)
-      frozen_[p] = P.fixed[p] == kFullyFixed && P.velocity[p] == Vec3::Zero() && P.angular_velocity[p] == Vec3::Zero();
-  });
-  const std::uint8_t* const frozen = frozen_.data();
+  auto frozen = [this](Index p) { return is_frozen(p); };
+  // The apart contacts still asleep: those whose wake level is above this one.
+  if (apart_wake_.size() != s.size()) apart_wake_.assign(s.size(), 0);  // a store changed from outside
+  std::uint16_t* const apart_wake = apart_wake_.data();
+  const double wake_level = wake_unit_ > 0.0 ? max_displacement_ / wake_unit_ : 1e300;
   const std::size_t force_block = force_block_size(n);
   std::vector<std::array<double, 4>> partial(block_count(n, force_block));
   // Threads take runs of blocks of about equal time at the last step (at the
@@ -452,10 +465,11 @@ void Simulation::compute_interaction_forces() {
       bool has_rebar = false, has_contact = false;
       for (; k_next < k_stop && count < kLinkBatch; ++k_next) {
         const Index k = k_next;
+        if (apart_wake[k] > wake_level) continue;  // apart at rest, and still apart
         LinkHistory& h = s.history[k];
         const Index i = s.first[k], j = s.second[k];
         if (h.flags & kFrozenAtRest) {
-          if (frozen[i] & frozen[j]) continue;
+          if (frozen(i) && frozen(j)) continue;
           h.flags &= static_cast<std::uint8_t>(~kFrozenAtRest);  // set going again
         }
         const int l = count;
@@ -479,7 +493,9 @@ void Simulation::compute_interaction_forces() {
         batch.touch[l] = contact_distance(h, P.radius[i], P.radius[j], closure);
         batch.contact_young[l] = contact_young(i, j);
         batch.lane[l] = virgin ? kVirginLink : rebar ? kElasticRebar : contact ? kSimpleContact : kGeneralLane;
-        const bool left_out = contact && contact_apart_at_rest(batch, l, kernel.position);
+        const double gap = contact ? contact_apart_at_rest_gap(batch, l, kernel.position) : -1.0;
+        const bool left_out = gap >= 0.0;
+        if (left_out) apart_wake[k] = apart_wake_level(gap, batch.touch[l], max_displacement_, wake_unit_);
         count += !left_out;
         has_rebar |= rebar;
         has_contact |= contact & !left_out;
@@ -511,7 +527,7 @@ void Simulation::compute_interaction_forces() {
         const std::int32_t fast = batch.fast[l];
         // A fast lane between frozen DEs that gave exact zeros is skipped from now
         // on (the general lanes are not: links with a history, rare there).
-        if (fast != kGeneralLane && (frozen[i] & frozen[j]) && batch_lane_is_zero(batch, l))
+        if (fast != kGeneralLane && frozen(i) && frozen(j) && batch_lane_is_zero(batch, l))
           s.history[k].flags |= kFrozenAtRest;
         if (fast == kSeparatedContact) {
           // As the general path's separated contact below: the shear slips away.
@@ -749,7 +765,7 @@ void Simulation::gather_forces() {
         // pair at rest gives zeros (see the force loop): nothing to add.
         if (normal_force == 0.0) {
           const LinkHistory& h = s.history[k];
-          if (h.kind == InteractionKind::Contact || ((h.flags & kFrozenAtRest) && (frozen_[i] & frozen_[p]))) continue;
+          if (h.kind == InteractionKind::Contact || ((h.flags & kFrozenAtRest) && is_frozen(i) && is_frozen(p))) continue;
         }
         const PairFrame frame = pair_frame(P.position[i], xj);
         const double lever_j = 0.5 * (frame.distance - P.radius[i] + rj);

@@ -72,8 +72,8 @@ class Simulation {
   // Elastic energy at the current positions, from scratch (used at t = 0).
   double compute_elastic_energy() const;
   // Bytes of the per-step arrays beyond the particle and interaction stores
-  // (the frozen flag per DE), for the memory benchmarks.
-  std::size_t scratch_bytes() const { return frozen_.capacity() * sizeof(std::uint8_t); }
+  // (the apart-contact wake level per interaction), for the memory benchmarks.
+  std::size_t scratch_bytes() const { return apart_wake_.capacity() * sizeof(std::uint16_t); }
   // Number of cohesive links created at t = 0 (concrete and rebar).
   std::size_t initial_link_count() const { return initial_links_; }
   // DEs per block of the force loop and the gather, for n DEs: a power of two
@@ -111,8 +111,23 @@ class Simulation {
   // Seconds each block of the force loop and of the gather took at the last
   // step: how the next step shares the blocks between threads (never what they compute).
   std::vector<double> force_block_seconds_, gather_block_seconds_;
-  // Per DE, set at each step: fully fixed with no velocity and no spin.
-  std::vector<std::uint8_t> frozen_;
+  // DE p is frozen: fully fixed with no velocity and no spin (it does not move).
+  // Read from the DE arrays when needed (few interactions ask: a slab's clamped
+  // border), rather than stored per DE and set by a pass of its own each step.
+  bool is_frozen(Index p) const {
+    return particles.fixed[p] == kFullyFixed && particles.velocity[p] == Vec3::Zero() &&
+           particles.angular_velocity[p] == Vec3::Zero();
+  }
+  // A cache of the force loop, never part of the state (docs/performance.md):
+  // per interaction, 0, or a contact found apart and at rest (no force, shear
+  // or moment) whose gap g was such that it stays apart while the largest DE
+  // displacement since the last build, max_displacement_, is below
+  // apart_wake_[k] * wake_unit_ (at most the displacement then plus g/2, rounded
+  // down): until then the loop leaves it out without reading it. Reset at every
+  // build of the list; wake_unit_ = (skin/2) / 65535, since the list is rebuilt
+  // before max_displacement_ passes skin/2.
+  std::vector<std::uint16_t> apart_wake_;
+  double wake_unit_ = 0.0;
   double skin_ = 0.0;
   double tan_friction_ = 0.0;  // tan(phi) of concrete
   std::vector<Vec3> body_position_at_build_;
