@@ -51,7 +51,7 @@ void Simulation::initialise() {
   // Default skin 1.0 R_min: measured on the reference impact (docs/model.md).
   const double length = n > 0 ? r_min : 1.0;
   skin_ = params.simulation.skin_m > 0.0 ? params.simulation.skin_m : 1.0 * length;
-  wake_unit_ = 0.5 * skin_ / 65535.0;
+  wake_unit_ = 0.5 * skin_ / 255.0;
   rebuild_neighbours();
   // The time step counts as contacts the pairs within 0.3 R_min of touching,
   // whatever the skin, so that the skin changes nothing in a run.
@@ -358,9 +358,9 @@ inline double contact_apart_at_rest_gap(const LinkBatch& b, int l, const double*
 // the centres cannot close in by the gap. Rounded down, less a margin of 1e-9 of
 // the zero-force distance and one unit for the round-off of the distances, of the
 // displacement bound and of the division; 0 (not asleep) when nothing is left.
-inline std::uint16_t apart_wake_level(double gap, double touch, double displacement, double unit) {
+inline std::uint8_t apart_wake_level(double gap, double touch, double displacement, double unit) {
   const double units = (displacement + 0.5 * gap - 1e-9 * touch) / unit - 1.0;
-  return units >= 65535.0 ? std::uint16_t{65535} : units >= 1.0 ? static_cast<std::uint16_t>(units) : std::uint16_t{0};
+  return units >= 255.0 ? std::uint8_t{255} : units >= 1.0 ? static_cast<std::uint8_t>(units) : std::uint8_t{0};
 }
 
 inline PairKinematics batch_kinematics(const LinkBatch& b, Index l) {
@@ -423,7 +423,7 @@ void Simulation::compute_interaction_forces() {
   auto frozen = [this](Index p) { return is_frozen(p); };
   // The apart contacts still asleep: those whose wake level is above this one.
   if (apart_wake_.size() != s.size()) apart_wake_.assign(s.size(), 0);  // a store changed from outside
-  std::uint16_t* const apart_wake = apart_wake_.data();
+  std::uint8_t* const apart_wake = apart_wake_.data();
   const double wake_level = wake_unit_ > 0.0 ? max_displacement_ / wake_unit_ : 1e300;
   const std::size_t force_block = force_block_size(n);
   std::vector<std::array<double, 4>> partial(block_count(n, force_block));

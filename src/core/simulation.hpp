@@ -73,7 +73,7 @@ class Simulation {
   double compute_elastic_energy() const;
   // Bytes of the per-step arrays beyond the particle and interaction stores
   // (the apart-contact wake level per interaction), for the memory benchmarks.
-  std::size_t scratch_bytes() const { return apart_wake_.capacity() * sizeof(std::uint16_t); }
+  std::size_t scratch_bytes() const { return apart_wake_.capacity() * sizeof(std::uint8_t); }
   // Number of cohesive links created at t = 0 (concrete and rebar).
   std::size_t initial_link_count() const { return initial_links_; }
   // DEs per block of the force loop and the gather, for n DEs: a power of two
@@ -124,9 +124,9 @@ class Simulation {
   // displacement since the last build, max_displacement_, is below
   // apart_wake_[k] * wake_unit_ (at most the displacement then plus g/2, rounded
   // down): until then the loop leaves it out without reading it. Reset at every
-  // build of the list; wake_unit_ = (skin/2) / 65535, since the list is rebuilt
+  // build of the list; wake_unit_ = (skin/2) / 255, since the list is rebuilt
   // before max_displacement_ passes skin/2.
-  std::vector<std::uint16_t> apart_wake_;
+  std::vector<std::uint8_t> apart_wake_;
   double wake_unit_ = 0.0;
   double skin_ = 0.0;
   double tan_friction_ = 0.0;  // tan(phi) of concrete
