@@ -454,6 +454,7 @@ void Simulation::compute_interaction_forces() {
     // clamped border) whose last step gave exact zeros are skipped: their terms
     // are +0 or -0, and adding a zero to a sum that starts at +0 changes no bit.
     LinkBatch batch;
+    for (int l = 0; l < kLinkBatch; ++l) batch.touch[l] = 1.0, batch.contact_young[l] = 0.0;  // finite from the start
     const Index k_stop = s.first_offset[end];
     Index k_next = s.first_offset[begin];
     while (k_next < k_stop) {
@@ -487,13 +488,18 @@ void Simulation::compute_interaction_forces() {
                             (h.max_opening == 0.0);
         const bool rebar = (h.kind == InteractionKind::SteelLink) & elastic & (h.max_closure == 0.0);
         const bool contact = h.kind == InteractionKind::Contact;
-        // A broken link that was compacted touches again at D_init - delta_p (rare).
-        const double closure =
-            contact & ((h.flags & kWasCohesive) != 0) & (h.max_closure > 0.0) ? plastic_closure_of(k) : 0.0;
-        batch.touch[l] = contact_distance(h, P.radius[i], P.radius[j], closure);
-        batch.contact_young[l] = contact_young(i, j);
         batch.lane[l] = virgin ? kVirginLink : rebar ? kElasticRebar : contact ? kSimpleContact : kGeneralLane;
-        const double gap = contact ? contact_apart_at_rest_gap(batch, l, kernel.position) : -1.0;
+        // A contact's zero-force distance and E, under the branch on the kind that
+        // the distance test needs anyway (a link lane keeps earlier, finite values,
+        // which only the contact law's discarded results see).
+        double gap = -1.0;
+        if (contact) {
+          // A broken link that was compacted touches again at D_init - delta_p (rare).
+          const double closure = (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0;
+          batch.touch[l] = contact_distance(h, P.radius[i], P.radius[j], closure);
+          batch.contact_young[l] = contact_young(i, j);
+          gap = contact_apart_at_rest_gap(batch, l, kernel.position);
+        }
         const bool left_out = gap >= 0.0;
         if (left_out) apart_wake[k] = apart_wake_level(gap, batch.touch[l], max_displacement_, wake_unit_);
         count += !left_out;
