@@ -460,8 +460,9 @@ void Simulation::compute_interaction_forces() {
     while (k_next < k_stop) {
       // Each interaction is staged into lane `count`, which advances only when it
       // is kept. The lane is filled whatever the kind, whose mix is unpredictable,
-      // without a branch on it; only a contact's distance test is behind one (in
-      // every lane it made the loop slower: docs/performance.md).
+      // without a branch on it; only what a contact alone needs (its zero-force
+      // distance, E and distance test) is behind one (in every lane the test made
+      // the loop slower: docs/performance.md).
       int count = 0;
       bool has_rebar = false, has_contact = false;
       for (; k_next < k_stop && count < kLinkBatch; ++k_next) {
