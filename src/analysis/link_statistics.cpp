@@ -24,13 +24,7 @@ LinkStatistics link_statistics(const Simulation& sim) {
     partial[block] = st;
   });
   LinkStatistics total;
-  for (const LinkStatistics& st : partial) {
-    total.initial_cohesive += st.initial_cohesive;
-    for (std::size_t i = 0; i < total.by_state.size(); ++i) total.by_state[i] += st.by_state[i];
-    total.ever_hardened += st.ever_hardened;
-    total.in_tension += st.in_tension;
-    total.broken += st.broken;
-  }
+  for (const LinkStatistics& st : partial) total += st;
   return total;
 }
 

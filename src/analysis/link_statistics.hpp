@@ -19,6 +19,14 @@ struct LinkStatistics {
   double fraction(std::size_t count) const {
     return initial_cohesive ? static_cast<double>(count) / static_cast<double>(initial_cohesive) : 0.0;
   }
+  LinkStatistics& operator+=(const LinkStatistics& o) {
+    initial_cohesive += o.initial_cohesive;
+    for (std::size_t i = 0; i < by_state.size(); ++i) by_state[i] += o.by_state[i];
+    ever_hardened += o.ever_hardened;
+    in_tension += o.in_tension;
+    broken += o.broken;
+    return *this;
+  }
   std::size_t hardening() const {
     return by_state[static_cast<int>(LinkState::Hardening1)] + by_state[static_cast<int>(LinkState::Hardening2)];
   }

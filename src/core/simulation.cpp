@@ -51,7 +51,6 @@ void Simulation::initialise() {
   // Default skin 1.0 R_min: measured on the reference impact (docs/model.md).
   const double length = n > 0 ? r_min : 1.0;
   skin_ = params.simulation.skin_m > 0.0 ? params.simulation.skin_m : 1.0 * length;
-  wake_unit_ = 0.5 * skin_ / 255.0;
   rebuild_neighbours();
   // The time step counts as contacts the pairs within 0.3 R_min of touching,
   // whatever the skin, so that the skin changes nothing in a run.
@@ -420,11 +419,12 @@ void Simulation::compute_interaction_forces() {
   kernel.inverse_ks_over_kn = inverse_ks_over_kn;
   kernel.inverse_beta = inverse_beta;
   kernel.steel = params.steel;
-  auto frozen = [this](Index p) { return is_frozen(p); };
-  // The apart contacts still asleep: those whose wake level is above this one.
+  // The apart contacts still asleep: those whose wake level is above this one,
+  // in units of (skin/2)/255 (the list is rebuilt before the bound passes skin/2).
   if (apart_wake_.size() != s.size()) apart_wake_.assign(s.size(), 0);  // a store changed from outside
   std::uint8_t* const apart_wake = apart_wake_.data();
-  const double wake_level = wake_unit_ > 0.0 ? max_displacement_ / wake_unit_ : 1e300;
+  const double wake_unit = 0.5 * skin_ / 255.0;
+  const double wake_level = wake_unit > 0.0 ? max_displacement_ / wake_unit : 1e300;
   const std::size_t force_block = force_block_size(n);
   std::vector<std::array<double, 4>> partial(block_count(n, force_block));
   // Threads take runs of blocks of about equal time at the last step (at the
@@ -454,7 +454,10 @@ void Simulation::compute_interaction_forces() {
     // clamped border) whose last step gave exact zeros are skipped: their terms
     // are +0 or -0, and adding a zero to a sum that starts at +0 changes no bit.
     LinkBatch batch;
-    for (int l = 0; l < kLinkBatch; ++l) batch.touch[l] = 1.0, batch.contact_young[l] = 0.0;  // finite from the start
+    for (int l = 0; l < kLinkBatch; ++l) {  // finite from the start
+      batch.touch[l] = 1.0;
+      batch.contact_young[l] = 0.0;
+    }
     const Index k_stop = s.first_offset[end];
     Index k_next = s.first_offset[begin];
     while (k_next < k_stop) {
@@ -471,7 +474,7 @@ void Simulation::compute_interaction_forces() {
         LinkHistory& h = s.history[k];
         const Index i = s.first[k], j = s.second[k];
         if (h.flags & kFrozenAtRest) {
-          if (frozen(i) && frozen(j)) continue;
+          if (is_frozen(i) && is_frozen(j)) continue;
           h.flags &= static_cast<std::uint8_t>(~kFrozenAtRest);  // set going again
         }
         const int l = count;
@@ -502,7 +505,7 @@ void Simulation::compute_interaction_forces() {
           gap = contact_apart_at_rest_gap(batch, l, kernel.position);
         }
         const bool left_out = gap >= 0.0;
-        if (left_out) apart_wake[k] = apart_wake_level(gap, batch.touch[l], max_displacement_, wake_unit_);
+        if (left_out) apart_wake[k] = apart_wake_level(gap, batch.touch[l], max_displacement_, wake_unit);
         count += !left_out;
         has_rebar |= rebar;
         has_contact |= contact & !left_out;
@@ -534,7 +537,7 @@ void Simulation::compute_interaction_forces() {
         const std::int32_t fast = batch.fast[l];
         // A fast lane between frozen DEs that gave exact zeros is skipped from now
         // on (the general lanes are not: links with a history, rare there).
-        if (fast != kGeneralLane && frozen(i) && frozen(j) && batch_lane_is_zero(batch, l))
+        if (fast != kGeneralLane && is_frozen(i) && is_frozen(j) && batch_lane_is_zero(batch, l))
           s.history[k].flags |= kFrozenAtRest;
         if (fast == kSeparatedContact) {
           // As the general path's separated contact below: the shear slips away.

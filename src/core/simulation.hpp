@@ -122,14 +122,13 @@ class Simulation {
   // per interaction, 0, or a contact found apart and at rest (no force, shear
   // or moment) whose gap g was such that it stays apart while the largest DE
   // displacement since the last build, max_displacement_, is below
-  // apart_wake_[k] * wake_unit_ (at most the displacement then plus g/2, rounded
+  // apart_wake_[k] units of (skin/2)/255 (at most the displacement then plus g/2, rounded
   // down): until then the loop leaves it out without reading it. Reset at every
   // build of the list (DEs moved from outside the step need request_rebuild(), as
   // for the list itself); all zeros gives the same results, only slower, so a
-  // checkpoint need not hold it. wake_unit_ = (skin/2) / 255, since the list is
-  // rebuilt before max_displacement_ passes skin/2.
+  // checkpoint need not hold it. The unit: the list is rebuilt before
+  // max_displacement_ passes skin/2.
   std::vector<std::uint8_t> apart_wake_;
-  double wake_unit_ = 0.0;
   double skin_ = 0.0;
   double tan_friction_ = 0.0;  // tan(phi) of concrete
   std::vector<Vec3> body_position_at_build_;
