@@ -22,15 +22,19 @@ find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No fused multiply-add contraction: a*b + c is rounded twice on every
-# processor, so the AVX2/AVX-512 variants of the link kernel (and a
-# DEMCRETE_NATIVE build) compute the same bits as the baseline build.
+# processor, so the AVX2/AVX-512 variants of the link kernel compute the same
+# bits as the baseline one. (A DEMCRETE_NATIVE build does not: Eigen's vector
+# width follows the instruction set, docs/performance.md.)
 add_compile_options(-ffp-contract=off)
 # errno is never read after a math call and no floating-point trap is ever
 # enabled: without these the vectoriser may not turn a square root or a
 # division under a select into SIMD code. Neither changes a computed value.
 add_compile_options(-fno-math-errno -fno-trapping-math)
 if(DEMCRETE_NATIVE)
+  # One instruction set, this CPU's: no per-ISA clones of the kernels
+  # (src/core/target_clones.hpp), whose helpers could not be inlined into them.
   add_compile_options(-march=native)
+  add_compile_definitions(DEMCRETE_NATIVE_BUILD)
 endif()
 if(DEMCRETE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
