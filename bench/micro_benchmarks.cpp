@@ -33,7 +33,7 @@ void BM_BondedBlockStep(benchmark::State& state) {
   state.counters["bytes_per_DE"] = (f.particle_bytes + f.interaction_bytes) / static_cast<double>(sim.particles.size());
   state.counters["bytes_per_interaction"] = f.interaction_bytes / n_interactions;
 }
-BENCHMARK(BM_BondedBlockStep)->Arg(20000)->Arg(80000)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BondedBlockStep)->Arg(20000)->Arg(80000)->Arg(320000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Candidate pairs within R_i + R_j + skin on the same block (what a Verlet
 // rebuild does before merging with the store).
