@@ -5,6 +5,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 #include "core/integrate_kernel.hpp"
@@ -357,9 +358,12 @@ inline double contact_apart_at_rest_gap(const LinkBatch& b, int l, const double*
 // the centres cannot close in by the gap. Rounded down, less a margin of 1e-9 of
 // the zero-force distance and one unit for the round-off of the distances, of the
 // displacement bound and of the division; 0 (not asleep) when nothing is left.
+// The highest level, which is also the number of units in skin/2.
+inline constexpr std::uint8_t kWakeTop = std::numeric_limits<std::uint8_t>::max();
+
 inline std::uint8_t apart_wake_level(double gap, double touch, double displacement, double unit) {
   const double units = (displacement + 0.5 * gap - 1e-9 * touch) / unit - 1.0;
-  return units >= 255.0 ? std::uint8_t{255} : units >= 1.0 ? static_cast<std::uint8_t>(units) : std::uint8_t{0};
+  return units >= kWakeTop ? kWakeTop : units >= 1.0 ? static_cast<std::uint8_t>(units) : std::uint8_t{0};
 }
 
 inline PairKinematics batch_kinematics(const LinkBatch& b, Index l) {
@@ -423,7 +427,7 @@ void Simulation::compute_interaction_forces() {
   // in units of (skin/2)/255 (the list is rebuilt before the bound passes skin/2).
   if (apart_wake_.size() != s.size()) apart_wake_.assign(s.size(), 0);  // a store changed from outside
   std::uint8_t* const apart_wake = apart_wake_.data();
-  const double wake_unit = 0.5 * skin_ / 255.0;
+  const double wake_unit = 0.5 * skin_ / kWakeTop;
   const double wake_level = wake_unit > 0.0 ? max_displacement_ / wake_unit : 1e300;
   const std::size_t force_block = force_block_size(n);
   std::vector<std::array<double, 4>> partial(block_count(n, force_block));
