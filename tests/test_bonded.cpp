@@ -87,7 +87,7 @@ TEST(Bonded, RebarBarYieldsAtFyAndBreaksAtRuptureStrain) {
     bool broken = false;
     for (std::size_t k = 0; k < sim.interactions.size(); ++k) {
       bar_force = std::min(bar_force, sim.interactions.normal_force[k]);
-      broken = broken || sim.interactions.history[k].state == LinkState::Broken;
+      broken = broken || is_broken_link(sim.interactions.history[k]);
     }
     if (broken) {
       elongation_at_break = elongation;

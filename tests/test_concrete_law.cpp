@@ -150,28 +150,53 @@ TEST(ConcreteLaw, UnloadFromCdAndReload) {
   LinkHistory h;
   const double f_max = 2700 * kPi + 780000;  // envelope at delta_max = 2e-3
   concrete_normal_force(c, h, -2e-3);
-  ASSERT_LT(f_max / 2e-3, hand.ku);          // secant 3.9e8 < 6e8: K_u = 6e8
-  const double plastic = 2e-3 - f_max / hand.ku;
+  // From CD the unloading line is at least as stiff as CD itself: kappa_u K_n =
+  // 6e8 and the secant 3.9e8 are both below K_n/zeta2 = 7.5e8, so K_u = 7.5e8
+  // (a softer line would run above the envelope).
+  ASSERT_LT(hand.ku, hand.k_cd);
+  const double plastic = 2e-3 - f_max / hand.k_cd;
   EXPECT_NEAR(plastic_closure(c, h), plastic, 1e-12 * 2e-3);
-  expect_force(concrete_normal_force(c, h, -1.9e-3), -(f_max - 6e8 * 1e-4));
+  expect_force(concrete_normal_force(c, h, -1.9e-3), -(f_max - 7.5e8 * 1e-4));
   EXPECT_EQ(h.state, LinkState::Unloading);
   // Reload past delta_max: CD at 2.1e-3, F_c2 + 7.5e8 * 1.1e-3.
   expect_force(concrete_normal_force(c, h, -2.1e-3), -(hand.fc2 + 7.5e8 * 1.1e-3));
   EXPECT_EQ(h.state, LinkState::Hardening2);
 }
 
-TEST(ConcreteLaw, StiffCdSecantKeepsPlasticClosureNonNegative) {
-  // kappa_u = 1: at delta_max = 2e-3 the secant (2700 pi + 780000)/2e-3 = 3.9e8
-  // beats kappa_u K_n = 3e8, so K_u is the secant and delta_p = 0.
+TEST(ConcreteLaw, CycleIntoCdDissipates) {
+  // Loading to delta_max = 2e-3 takes the area under the envelope: AB
+  // F_c1 delta1 / 2, BC F_c1 (delta2 - delta1) + K_bc (delta2 - delta1)^2 / 2, CD
+  // F_c2 (delta_max - delta2) + K_cd (delta_max - delta2)^2 / 2. Unloading gives
+  // back F_max^2 / (2 K_u) with K_u = K_cd; the rest, positive, is dissipated.
+  // (With K_u = kappa_u K_n = 6e8 it would give back 518 J of the 437 J taken.)
+  const Hand hand;
+  const auto c = reference_link();
+  LinkHistory h;
+  concrete_normal_force(c, h, -2e-3);
+  const double bc = hand.delta2 - hand.delta1, cd = 2e-3 - hand.delta2;
+  const double taken = 0.5 * hand.fc1 * hand.delta1 + hand.fc1 * bc + 0.5 * hand.k_bc * bc * bc + hand.fc2 * cd +
+                       0.5 * hand.k_cd * cd * cd;
+  const double f_max = 2700 * kPi + 780000;
+  const double given_back = 0.5 * f_max * f_max / hand.k_cd;
+  EXPECT_NEAR(concrete_stored_energy(c, h, -2e-3), given_back, 1e-9 * given_back);
+  EXPECT_GT(taken - given_back, 20.0);  // 22.4 J
+  EXPECT_GT(0.5 * f_max * f_max / hand.ku, taken);
+}
+
+TEST(ConcreteLaw, SecantKeepsPlasticClosureNonNegative) {
+  // kappa_u = 0.5: at delta_max = 5e-5, just past delta1 = pi 1e-5, the secant
+  // (3000 pi + 3e7 (5e-5 - pi 1e-5)) / 5e-5 = 2.0e8 beats kappa_u K_n = 1.5e8,
+  // so K_u is the secant and delta_p = 0.
   auto p = reference_params();
-  p.unload_ratio = 1.0;
+  p.unload_ratio = 0.5;
   const auto c = reference_link(p);
   LinkHistory h;
-  const double f_max = 2700 * kPi + 780000;
-  concrete_normal_force(c, h, -2e-3);
+  const double f_max = 3000 * kPi + 3e7 * (5e-5 - kPi * 1e-5);
+  concrete_normal_force(c, h, -5e-5);
+  ASSERT_GT(f_max / 5e-5, 0.5 * 3e8);
   EXPECT_NEAR(plastic_closure(c, h), 0.0, 1e-15);
   // Half way back, half the force on the secant through the origin.
-  expect_force(concrete_normal_force(c, h, -1e-3), -f_max / 2);
+  expect_force(concrete_normal_force(c, h, -2.5e-5), -f_max / 2);
   // Tension is then measured from the first origin: AE at w = u.
   expect_force(concrete_normal_force(c, h, kPi * 0.5e-6), 3e8 * kPi * 0.5e-6);
 }
@@ -195,6 +220,56 @@ TEST(ConcreteLaw, TensionFromShiftedOrigin) {
   // Pulled back to its first length (u = 0, w = delta_p = 4.6e-4 >> w_r): broken.
   EXPECT_EQ(concrete_normal_force(c, h, 0.0), 0.0);
   EXPECT_EQ(h.state, LinkState::Broken);
+}
+
+TEST(ConcreteLaw, TensionFromInitialDistance) {
+  // concrete.tension_origin = "initial": the same compaction to delta_max = 5e-4
+  // (delta_p = 5e-4 - F_max/K_u), then the link is slack between its plastic
+  // origin and D_init, and AE starts at D_init: K_n u.
+  const Hand hand;
+  auto p = reference_params();
+  p.tension_origin = TensionOrigin::Initial;
+  const auto c = reference_link(p);
+  LinkHistory h;
+  const double f_max = 2700 * kPi + 15000;
+  concrete_normal_force(c, h, -5e-4);
+  const double plastic = 5e-4 - f_max / hand.ku;
+  expect_force(concrete_normal_force(c, h, -plastic + hand.wt / 2), 0.0);  // slack: AE from delta_p would give 150 pi
+  EXPECT_EQ(h.state, LinkState::Unloading);
+  EXPECT_EQ(concrete_stored_energy(c, h, -plastic / 2), 0.0);
+  expect_force(concrete_normal_force(c, h, hand.wt / 2), 150 * kPi);
+  // Pulled back to u = 0 it does not break (from the plastic origin it would: delta_p > w_r).
+  ASSERT_GT(plastic, hand.wr);
+  concrete_normal_force(c, h, 0.0);
+  EXPECT_NE(h.state, LinkState::Broken);
+  // It breaks past w_r from D_init.
+  concrete_normal_force(c, h, 1.01 * hand.wr);
+  EXPECT_EQ(h.state, LinkState::Broken);
+}
+
+TEST(ConcreteContact, CompactsOnTheEnvelopeWithoutTension) {
+  // A contact of two 1 cm DEs with reference distance 2 cm (concrete.contact_hardening):
+  // AB up to delta1 = pi 1e-5, BC past it, the K_u line back to delta_p = delta_max - F_max/K_u,
+  // no force once apart from delta_p, and no tension at all.
+  const Hand hand;
+  const auto c = reference_link();
+  LinkHistory h;
+  expect_force(concrete_contact_force(c, h, 2e-5), -3e8 * 2e-5);
+  EXPECT_EQ(h.max_closure, 0.0);
+  EXPECT_EQ(concrete_contact_force(c, h, -1e-5), 0.0);
+  const double f_max = 2700 * kPi + 15000;  // BC at 5e-4, as for a link
+  expect_force(concrete_contact_force(c, h, 5e-4), -f_max);
+  EXPECT_EQ(h.state, LinkState::Hardening1);
+  EXPECT_TRUE(h.flags & kEverHardened);
+  const double plastic = 5e-4 - f_max / hand.ku;
+  expect_force(concrete_contact_force(c, h, 4.9e-4), -(f_max - 6e8 * 1e-5));
+  EXPECT_EQ(h.state, LinkState::Unloading);
+  EXPECT_NEAR(concrete_contact_stored_energy(c, h, 4.9e-4), 0.5 * (f_max - 6000) * (f_max - 6000) / hand.ku,
+              1e-9 * f_max * 1e-5);
+  EXPECT_EQ(concrete_contact_force(c, h, 0.99 * plastic), 0.0);
+  EXPECT_EQ(concrete_contact_force(c, h, -1e-3), 0.0);  // apart: no tension, the history stays
+  EXPECT_EQ(h.max_closure, 5e-4);
+  EXPECT_EQ(concrete_contact_stored_energy(c, h, 0.99 * plastic), 0.0);
 }
 
 TEST(ConcreteLaw, ElasticTensionSofteningRupture) {

@@ -93,10 +93,14 @@ TEST(Slab, ConcretePackedAroundTheBarsWithoutOverlap) {
   EXPECT_LT(step / static_cast<double>(m.centres.size() - 1), 3.0 * 0.016);
   EXPECT_LT(steel.front(), m.centres.size() / 4);
   EXPECT_GT(steel.back(), 3 * m.centres.size() / 4);
-  // The packing fills the room the bars leave: solid fraction of that volume.
+  // The packing fills the room the bars leave, the slab less the bars as
+  // cylinders one DE diameter long per DE: solid fraction of that volume.
   double volume = 0.0;
   for (std::size_t k : concrete) volume += 4.0 / 3.0 * kPi * std::pow(m.radii[k], 3);
-  const double room = 0.4 * 0.4 * 0.1 - m.n_rebar * 4.0 / 3.0 * kPi * std::pow(0.005, 3);
+  const double bars = m.n_rebar * kPi * 0.005 * 0.005 * 0.010;
+  const double room = 0.4 * 0.4 * 0.1 - bars;
+  EXPECT_NEAR(m.rebar_volume, bars, 1e-15);
+  EXPECT_NEAR(m.concrete_volume, room, 1e-15);
   EXPECT_NEAR(m.concrete_solid_fraction, volume / room, 1e-12);
   EXPECT_GT(m.concrete_solid_fraction, 0.45);
 }

@@ -15,8 +15,9 @@ namespace {
 // A bonded FCC block crushed from the top, with damping and gravity, through
 // hardening, rupture and new contacts; a few free DEs dropped on it so that
 // frictional contacts form and separate, and the list gets rebuilt.
-Simulation crushed_block() {
+Simulation crushed_block(bool contact_hardening = false) {
   Simulation sim = test::empty_simulation();
+  sim.params.concrete.contact_hardening = contact_hardening;
   sim.params.simulation.cohesive = true;
   sim.params.simulation.damping = 0.05;
   sim.params.simulation.gravity = Vec3(0, 0, -9.81);
@@ -69,13 +70,39 @@ TEST(StepInvariants, BondedBlockSameBitsWithOneAndTwoThreads) {
   // The run did go through the cases the fast path does not take.
   std::size_t broken = 0, hardened = 0;
   for (const LinkHistory& h : one.interactions.history) {
-    broken += h.state == LinkState::Broken;
+    broken += is_broken_link(h);
     hardened += (h.flags & kEverHardened) != 0;
   }
   EXPECT_GT(broken, 0u);
   EXPECT_GT(hardened, 0u);
   EXPECT_GT(one.energy.friction, 0.0);
   expect_same_bits(one, two);
+}
+
+// With contacts that compact (concrete.contact_hardening), the same: their
+// general path is summed in the same order, and a compacted contact keeps its
+// history whatever the moment the list is rebuilt.
+TEST(StepInvariants, HardeningContactsSameBitsWithOneAndTwoThreadsAndAnyRebuild) {
+  const int threads = omp_get_max_threads();
+  Simulation one = crushed_block(true), two = crushed_block(true), eager = crushed_block(true);
+  omp_set_num_threads(1);
+  one.initialise();
+  eager.initialise();
+  for (int s = 0; s < 1500; ++s) {
+    one.step();
+    eager.request_rebuild();
+    eager.step();
+  }
+  omp_set_num_threads(2);
+  two.initialise();
+  for (int s = 0; s < 1500; ++s) two.step();
+  omp_set_num_threads(threads);
+  std::size_t compacted = 0;
+  for (const LinkHistory& h : one.interactions.history)
+    compacted += h.kind == InteractionKind::Contact && h.max_closure > 0.0;
+  EXPECT_GT(compacted, 0u);
+  expect_same_bits(one, two);
+  expect_same_bits(one, eager);
 }
 
 // The forces do not depend on when the list is rebuilt: pairs join or leave it

@@ -9,17 +9,33 @@ LinkStatistics link_statistics(const Simulation& sim) {
   // Taken at every series sample: counted per block in parallel, then added
   // (integer counts, so the order does not matter).
   const InteractionStore& s = sim.interactions;
+  const ParticleStore& P = sim.particles;
   std::vector<LinkStatistics> partial(block_count(s.size()));
   for_blocks(s.size(), [&](std::size_t begin, std::size_t end, std::size_t block) {
     LinkStatistics st;
     for (std::size_t k = begin; k < end; ++k) {
       const LinkHistory& h = s.history[k];
-      if (!(h.flags & kWasCohesive)) continue;
-      ++st.initial_cohesive;
-      ++st.by_state[static_cast<int>(h.state)];
-      if (h.flags & kEverHardened) ++st.ever_hardened;
-      if (h.state == LinkState::Broken) ++st.broken;
-      else if (s.normal_force[k] > 0.0) ++st.in_tension;
+      const Index i = s.first[k], j = s.second[k];
+      const double force = s.normal_force[k];
+      if (h.flags & kWasCohesive) {
+        ++st.initial_cohesive;
+        ++st.by_state[static_cast<int>(reported_state(h))];
+        if (h.flags & kEverHardened) ++st.ever_hardened;
+        if (is_broken_link(h)) {
+          ++st.broken;
+          if (h.flags & kBrokeInShear) ++st.broken_in_shear;
+        } else if (force > 0.0) {
+          ++st.in_tension;
+        }
+      }
+      // The paper's counts: the concrete's interactions that carry force now.
+      const bool concrete = P.material[i] == Material::Concrete || P.material[j] == Material::Concrete;
+      if (!concrete || (P.fixed[i] != 0 && P.fixed[j] != 0)) continue;
+      const bool intact_link = h.kind == InteractionKind::ConcreteLink;
+      if (!intact_link && !(h.kind == InteractionKind::Contact && force < 0.0)) continue;
+      ++st.carrying;
+      if (intact_link ? (h.flags & kEverHardened) != 0 : h.max_closure > 0.0) ++st.carrying_hardened;
+      if (force > 0.0) ++st.carrying_in_tension;
     }
     partial[block] = st;
   });
@@ -37,7 +53,7 @@ std::vector<double> damage_per_de(const Simulation& sim) {
     if (!(h.flags & kWasCohesive)) continue;
     initial[s.first[k]] += 1.0;
     initial[s.second[k]] += 1.0;
-    if (h.state == LinkState::Broken) {
+    if (is_broken_link(h)) {
       broken[s.first[k]] += 1.0;
       broken[s.second[k]] += 1.0;
     }

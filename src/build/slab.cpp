@@ -135,8 +135,12 @@ SlabModel build_slab(const SlabParams& slab, const RebarParams& rebar, const Pac
     c.first = std::min(a, b);
     c.second = std::max(a, b);
   }
-  const double steel_volume = nb * 4.0 / 3.0 * kPi * rs * rs * rs;
-  m.concrete_solid_fraction = concrete_volume / (spec.size_m.prod() - steel_volume);
+  // The room the bars leave is the slab less the bars themselves (cylinders of
+  // the bar's diameter, one DE diameter long per DE), so that the concrete DEs,
+  // of density rho_c / solid fraction, weigh what the slab's concrete does (SPEC 1).
+  m.rebar_volume = nb * kPi * rs * rs * (2.0 * rs);
+  m.concrete_volume = spec.size_m.prod() - m.rebar_volume;
+  m.concrete_solid_fraction = concrete_volume / m.concrete_volume;
 
   const double b = slab.fixed_border_m;
   const Vec3 hi = spec.size_m;

@@ -37,7 +37,9 @@ struct SlabModel {
   std::size_t n_concrete = 0;
   std::size_t n_rebar = 0;
   std::size_t removed_for_rebar = 0;       // packed DEs still overlapping a bar beyond the tolerance, taken out
-  double concrete_solid_fraction = 0.0;    // concrete volume / (slab volume - rebar volume)
+  double rebar_volume = 0.0;               // m^3, the bars as cylinders: n_rebar x pi r^2 x 2r
+  double concrete_volume = 0.0;            // m^3, the slab's volume less the bars'
+  double concrete_solid_fraction = 0.0;    // volume of the concrete DEs / concrete_volume
   double max_overlap_ratio = 0.0;          // largest concrete-steel overlap / smaller radius
 };
 

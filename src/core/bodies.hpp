@@ -6,6 +6,7 @@
 
 #include "core/params.hpp"
 #include "core/vec.hpp"
+#include "laws/link_state.hpp"
 
 namespace demcrete {
 
@@ -65,7 +66,12 @@ struct BodyContact {
   Vec3 contact_point = Vec3::Zero();     // m, last step
   double normal_force = 0.0;             // N, SPEC sign (< 0: compression)
   double dissipated = 0.0;               // J, friction in the last step
+  double plastic = 0.0;                  // J, compaction in the last step (missile.contact_hardening)
+  double stored = 0.0;                   // J, elastic energy of the normal and shear springs, last step
   double overlap = 0.0;                  // m
+  // The contact's compaction history (missile.contact_hardening): delta_max, its branch.
+  double max_closure = 0.0;              // m
+  LinkState state = LinkState::Elastic;
 };
 
 }  // namespace demcrete

@@ -84,13 +84,19 @@ namespace {
     const double apart_dissipated =
         released ? 0.5 * stored_shear2 / (released ? m.ks_over_kn * contact_kn : 1.0) : 0.0;
 
+    // A concrete contact pressed past delta1 = F_c1/K_n goes onto the compaction
+    // envelope (concrete.contact_hardening): the general path takes it.
+    const double section = 0.5 * kPi * (ri * ri + rj * rj);
+    const bool compacts = m.contact_hardening & !m.brittle & (b.contact_young[l] == m.young_pa);
+    const bool hardens = compacts & (overlap > m.sigma_c1_pa * section * (1.0 / contact_kn));
     const bool contact = b.lane[l] == kSimpleContact;
     const bool apart = distance >= b.touch[l];
-    b.fast[l] = contact ? (apart ? kSeparatedContact : kSimpleContact) : b.fast[l];
-    b.friction[l] = contact ? (apart ? apart_dissipated : contact_dissipated) : b.friction[l];
-    b.stored[l] = contact ? contact_stored : b.stored[l];
+    const bool elastic = contact & (apart | !hardens);
+    b.fast[l] = contact ? (apart ? kSeparatedContact : hardens ? kGeneralLane : kSimpleContact) : b.fast[l];
+    b.friction[l] = elastic ? (apart ? apart_dissipated : contact_dissipated) : b.friction[l];
+    b.stored[l] = elastic ? contact_stored : b.stored[l];
     set_forces(b, l, contact_force, sc0, sc1, sc2, b.moment_before[0][l], b.moment_before[1][l],
-               b.moment_before[2][l], contact);
+               b.moment_before[2][l], elastic);
   }
 }
 

@@ -12,10 +12,12 @@
 namespace demcrete {
 
 enum class ConcreteLaw : std::uint8_t { Hardening, Brittle };
+// Where a compacted link's tension is measured from (SPEC 3.1: the plastic origin).
+enum class TensionOrigin : std::uint8_t { Plastic, Initial };
 
 struct ConcreteParams {            // [concrete]
   ConcreteLaw law = ConcreteLaw::Hardening;
-  double density_kg_m3 = 2400.0;
+  double density_kg_m3 = 2400.0;   // bulk density (SPEC 1): a packed DE has this / the solid fraction
   double young_pa = 30e9;          // local E: K_n = E * R_avg
   double ks_over_kn = 0.2;         // calibrated: f_c / E and Poisson's ratio (docs/calibration.md)
   double cohesion_pa = 4e6;        // C
@@ -31,6 +33,10 @@ struct ConcreteParams {            // [concrete]
   double moment_limit = 1.0;       // eta, calibrated with beta_r: f_c
   double interaction_range = 1.45; // lambda, calibrated: Young's modulus (11.7 links per DE in the specimen)
   bool shear_breaks_link = true;
+  // Contacts between concrete DEs (broken links, pairs never linked) compact on
+  // the envelope of SPEC 3.1 instead of staying elastic (docs/model-laws.md).
+  bool contact_hardening = false;
+  TensionOrigin tension_origin = TensionOrigin::Plastic;
 };
 
 struct SteelParams {               // [steel]
@@ -56,16 +62,15 @@ struct MissileParams {             // [missile]
   double crh = 3.0;                // ogive calibre-radius-head
   double friction_deg = 20.0;
   double standoff_m = 0.0;         // gap between the nose and the front face at t = 0 (0: in contact)
+  // The missile's contacts with concrete DEs follow the concrete's compression
+  // envelope (the paper's missile is steel DEs with the local law) instead of
+  // staying elastic at K_n = E R (SPEC 3.7; docs/model-laws.md).
+  bool contact_hardening = false;
 };
 
 struct SlabParams {                // [slab]
   std::array<double, 3> size_m{1.46, 1.46, 0.208};
   double fixed_border_m = 0.10;
-  // Density of the slab's concrete as a whole (DEs and voids). When > 0 the
-  // concrete DEs get bulk / solid fraction, so the slab weighs what the concrete
-  // does; 0 (default, SPEC 1): the DEs have concrete.density_kg_m3 and the slab's
-  // bulk density is the solid fraction times it (docs/model.md).
-  double bulk_density_kg_m3 = 0.0;
 };
 
 // The rebar grids of the slab (SPEC 4, 5): two orthogonal layers near each face.

@@ -157,7 +157,7 @@ void Simulation::rebuild_neighbours() {
   find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_);
 
   // Merge the sorted candidate pairs with the sorted store: links (intact or
-  // broken) are kept for good; contacts are kept, with their shear history,
+  // broken) and compacted contacts are kept for good; contacts are kept, with their shear history,
   // while their pair is still a candidate; new candidates start as contacts.
   // In place, so that the store is never held twice (the peak memory of a run):
   // (1) one forward walk compacts the kept interactions to the front of the
@@ -169,8 +169,11 @@ void Simulation::rebuild_neighbours() {
   auto key_pair = [&](std::size_t c) {
     return (std::uint64_t(pair_buffer_[c].first) << 32) | pair_buffer_[c].second;
   };
+  // A contact that has compacted keeps its history too (its plastic closure),
+  // so that the forces never depend on when the list is rebuilt.
   auto persistent = [&](std::size_t k) {
-    return s.history[k].kind != InteractionKind::Contact || (s.history[k].flags & (kWasCohesive | kWasSteel));
+    const LinkHistory& h = s.history[k];
+    return h.kind != InteractionKind::Contact || (h.flags & (kWasCohesive | kWasSteel)) || h.max_closure > 0.0;
   };
   std::size_t kept = 0, added = 0;
   auto keep = [&](std::size_t k) {  // kept <= k: a forward copy is safe
@@ -252,7 +255,13 @@ void Simulation::rebuild_body_contacts() {
     auto it = std::lower_bound(body_contacts.begin(), body_contacts.end(), bc, [](const BodyContact& x, const BodyContact& y) {
       return x.body != y.body ? x.body < y.body : x.particle < y.particle;
     });
-    if (it != body_contacts.end() && it->body == body && it->particle == p) bc.shear = it->shear;
+    if (it != body_contacts.end() && it->body == body && it->particle == p) {
+      bc.shear = it->shear;
+      bc.max_closure = it->max_closure;
+      bc.state = it->state;
+      bc.normal_force = it->normal_force;
+      bc.overlap = it->overlap;
+    }
     next.push_back(bc);
   };
   for (Index w = 0; w < n_walls; ++w)
@@ -294,23 +303,32 @@ void Simulation::step() {
 
 namespace {
 
-// Zero-force distance of a frictional contact. A broken link touches again where
-// it carried no force (SPEC 3.4 measures the overlap geometrically; a pair that
-// was linked with an initial overlap, or that was compacted, would otherwise be
-// pushed apart by K_n * overlap the moment it breaks: docs/model.md).
-inline double contact_distance(const LinkHistory& h, double ri, double rj, double plastic_closure) {
+// Zero-force distance of a link that breaks, and from then on the reference
+// distance of the contact it becomes (its d_init): where it carried no force, or
+// R_i + R_j if that is nearer (SPEC 3.4 measures the overlap geometrically; a
+// pair that was linked with an initial overlap, or that was compacted, would
+// otherwise be pushed apart by K_n * overlap the moment it breaks: docs/model.md).
+inline double link_zero_force_distance(const LinkHistory& h, double ri, double rj, double plastic_closure) {
+  return std::min(ri + rj, h.d_init - plastic_closure);
+}
+
+// Reference distance of a frictional contact: the distance at which it starts to
+// carry force before any compaction of its own. A pair never linked touches at
+// R_i + R_j; a broken link at the distance set when it broke.
+inline double contact_reference(const LinkHistory& h, double ri, double rj) {
   const double geometric = ri + rj;
   if (!(h.flags & (kWasCohesive | kWasSteel))) return geometric;
-  return std::min(geometric, h.d_init - plastic_closure);
+  return std::min(geometric, h.d_init);
 }
 
 }  // namespace
 
 double Simulation::plastic_closure_of(std::size_t k) const {
   const LinkHistory& h = interactions.history[k];
-  if (!(h.flags & kWasCohesive) || h.max_closure <= 0.0) return 0.0;
+  if (h.kind == InteractionKind::SteelLink || h.max_closure <= 0.0) return 0.0;
   const double ri = particles.radius[interactions.first[k]], rj = particles.radius[interactions.second[k]];
-  return plastic_closure(concrete_link_constants(ri, rj, h.d_init, params.concrete, tan_friction_), h);
+  const double reference = h.kind == InteractionKind::Contact ? contact_reference(h, ri, rj) : h.d_init;
+  return plastic_closure(concrete_link_constants(ri, rj, reference, params.concrete, tan_friction_), h);
 }
 
 namespace {
@@ -496,15 +514,17 @@ void Simulation::compute_interaction_forces() {
                             (h.max_opening == 0.0);
         const bool rebar = (h.kind == InteractionKind::SteelLink) & elastic & (h.max_closure == 0.0);
         const bool contact = h.kind == InteractionKind::Contact;
-        batch.lane[l] = virgin ? kVirginLink : rebar ? kElasticRebar : contact ? kSimpleContact : kGeneralLane;
+        // A contact that has compacted (concrete.contact_hardening) takes the general path.
+        const bool simple_contact = contact & (h.max_closure == 0.0);
+        batch.lane[l] = virgin ? kVirginLink : rebar ? kElasticRebar : simple_contact ? kSimpleContact : kGeneralLane;
         // A contact's zero-force distance and E, under the branch on the kind that
         // the distance test needs anyway (a link lane keeps earlier, finite values,
         // which only the contact law's discarded results see).
         double gap = -1.0;
         if (contact) {
-          // A broken link that was compacted touches again at D_init - delta_p (rare).
-          const double closure = (h.flags & kWasCohesive) && h.max_closure > 0.0 ? plastic_closure_of(k) : 0.0;
-          batch.touch[l] = contact_distance(h, P.radius[i], P.radius[j], closure);
+          // Its zero-force distance: the reference one, less its own plastic closure.
+          const double reference = contact_reference(h, P.radius[i], P.radius[j]);
+          batch.touch[l] = simple_contact ? reference : reference - plastic_closure_of(k);
           batch.contact_young[l] = contact_young(i, j);
           gap = contact_apart_at_rest_gap(batch, l, kernel.position);
         }
@@ -577,9 +597,43 @@ void Simulation::compute_interaction_forces() {
           const double distance = q.distance, distance_prev = q.distance_prev, lever_i = q.lever_i;
           const double ri = batch.radius_i[l], rj = q.radius_j;
           LinkHistory& h = s.history[k];
-          // Every contact is a kernel lane: what comes here is a link (a concrete
-          // link with a history or leaving AB/AE, a rebar link that yields or breaks).
           InteractionKind kind = h.kind;
+          if (kind == InteractionKind::Contact) {
+            // A concrete contact on (or after) the compaction envelope
+            // (concrete.contact_hardening): the other contacts are kernel lanes.
+            const ConcreteLinkConstants c =
+                concrete_link_constants(ri, rj, contact_reference(h, ri, rj), concrete);
+            const double reference = contact_reference(h, ri, rj);
+            const double closure = reference - distance, closure_prev = reference - distance_prev;
+            const LinkHistory before = h;
+            const double stored_before = concrete_contact_stored_energy(c, before, closure_prev);
+            const double normal_force = concrete_contact_force(c, h, closure);
+            const double inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
+            Vec3& shear = s.shear_force[k];
+            shear = q.shear;
+            s.moment[k].setZero();
+            const double normal_work = 0.5 * (s.normal_force[k] + normal_force) * (closure_prev - closure);
+            const double stored_after = concrete_contact_stored_energy(c, h, closure);
+            dissipated[1] += normal_work - (stored_after - stored_before);
+            s.normal_force[k] = normal_force;
+            if (normal_force == 0.0) {  // apart from its plastic origin: the shear slips away
+              dissipated[0] += 0.5 * shear.squaredNorm() * inverse_ks;
+              shear.setZero();
+              continue;
+            }
+            dissipated[0] += coulomb_shear(normal_force, shear, q.tangential_increment, c.shear_stiffness, tan_phi);
+            dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks;
+            force_on_first -= -normal_force * normal + shear;
+            torque_on_first -= lever_i * normal.cross(shear);
+            if (j < end) {
+              const double lever_j = 0.5 * (distance - ri + rj);
+              block_force[j - begin] += -normal_force * normal + shear;
+              block_torque[j - begin] += -(lever_j * normal.cross(shear));
+            }
+            continue;
+          }
+          // What else comes here is a link (a concrete link with a history or
+          // leaving AB/AE, a rebar link that yields or breaks).
           assert(kind == InteractionKind::ConcreteLink || kind == InteractionKind::SteelLink);
           Vec3& shear = s.shear_force[k];
           Vec3& moment = s.moment[k];
@@ -646,8 +700,24 @@ void Simulation::compute_interaction_forces() {
             h.kind = kind = InteractionKind::Contact;
             dissipated[2] += 0.5 * moment.squaredNorm() * inverse_kr;
             moment.setZero();
-            const double touch = contact_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
-            normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
+            // The contact it becomes has its own history, measured from the distance
+            // at which the link carried no force.
+            const double touch =
+                link_zero_force_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
+            if (sm.cohesion_lost) h.flags |= kBrokeInShear;
+            h.d_init = touch;
+            h.max_closure = 0.0;
+            h.max_opening = 0.0;
+            h.state = LinkState::Elastic;
+            double contact_stored = 0.0;  // the normal spring's energy the contact takes over
+            if (concrete.contact_hardening && (h.flags & kWasCohesive)) {
+              const ConcreteLinkConstants c = concrete_link_constants(ri, rj, touch, concrete);
+              normal_force = concrete_contact_force(c, h, touch - distance);
+              contact_stored = concrete_contact_stored_energy(c, h, touch - distance);
+            } else {
+              normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
+              if (distance < touch) contact_stored = 0.5 * kn * (touch - distance) * (touch - distance);
+            }
             const double limit = friction_limit(normal_force, tan_phi);
             const double shear_energy = 0.5 * shear.squaredNorm() * inverse_ks;
             const double magnitude = shear.norm();
@@ -655,10 +725,9 @@ void Simulation::compute_interaction_forces() {
             dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() * inverse_ks;
             // A link that breaks in compression hands part of its energy to the contact
             // it becomes: only the rest is released.
-            const double overlap = touch - distance;
-            if (overlap > 0.0) {
-              dissipated[2] -= 0.5 * kn * overlap * overlap;
-              dissipated[3] += 0.5 * kn * overlap * overlap + 0.5 * shear.squaredNorm() * inverse_ks;
+            if (normal_force < 0.0) {
+              dissipated[2] -= contact_stored;
+              dissipated[3] += contact_stored + 0.5 * shear.squaredNorm() * inverse_ks;
             }
           }
           s.normal_force[k] = normal_force;
@@ -694,6 +763,7 @@ void Simulation::compute_interaction_forces() {
 
 void Simulation::compute_body_contact_forces() {
   const ParticleStore& P = particles;
+  const ConcreteMaterial concrete = concrete_material(params.concrete, tan_friction_);
   const std::size_t n_walls = walls.size();
   const double ks_over_kn = params.concrete.ks_over_kn;
   const double step = first_evaluation_ ? 0.0 : dt;
@@ -723,11 +793,33 @@ void Simulation::compute_body_contact_forces() {
       tan_friction = b.tan_friction;
     }
     const double overlap = radius - distance;
+    const double overlap_prev = bc.overlap, force_prev = bc.normal_force;
     bc.overlap = overlap;
     bc.dissipated = 0.0;
+    bc.plastic = 0.0;
+    bc.stored = 0.0;
     // SPEC 3.7: K_n = E * R of the DE, E of concrete.
     const double kn = params.concrete.young_pa * radius;
-    if (overlap <= 0.0) {
+    // With missile.contact_hardening, a concrete DE against the missile compacts
+    // on the concrete's envelope, as against a steel DE of its own size: R_avg = R,
+    // S_int = pi R^2, D_init = 2 R (K_n = E R as above).
+    const bool hardening = bc.body >= n_walls && params.missile.contact_hardening &&
+                           P.material[p] == Material::Concrete && params.concrete.law == ConcreteLaw::Hardening;
+    double normal_force = overlap > 0.0 ? -kn * overlap : 0.0;
+    if (hardening) {
+      const ConcreteLinkConstants c = concrete_link_constants(radius, radius, 2.0 * radius, concrete);
+      LinkHistory h;
+      h.max_closure = bc.max_closure;
+      h.state = bc.state;
+      const LinkHistory before = h;
+      const double stored_before = concrete_contact_stored_energy(c, before, overlap_prev);
+      normal_force = concrete_contact_force(c, h, overlap);
+      bc.stored = concrete_contact_stored_energy(c, h, overlap);
+      bc.plastic = 0.5 * (force_prev + normal_force) * (overlap_prev - overlap) - (bc.stored - stored_before);
+      bc.max_closure = h.max_closure;
+      bc.state = h.state;
+    }
+    if (normal_force == 0.0) {
       // Separated: the shear spring slips away (friction, as for DE contacts).
       if (ks_over_kn > 0.0) bc.dissipated = 0.5 * bc.shear.squaredNorm() / (ks_over_kn * kn);
       bc.shear.setZero();
@@ -744,11 +836,12 @@ void Simulation::compute_body_contact_forces() {
     const Vec3 arm = -normal * (radius - 0.5 * overlap);
     const Vec3 v_rel = (P.velocity[p] + P.angular_velocity[p].cross(arm)) - body_velocity_at_point;
     const Vec3 tangential_increment = (v_rel - v_rel.dot(normal) * normal) * step;
-    const ContactOutcome out = frictional_contact(overlap, bc.shear, tangential_increment, kn, ks_over_kn * kn, tan_friction);
-    bc.normal_force = out.normal_force;
-    bc.dissipated = out.dissipated;
+    bc.dissipated = coulomb_shear(normal_force, bc.shear, tangential_increment, ks_over_kn * kn, tan_friction);
+    bc.normal_force = normal_force;
+    if (!hardening) bc.stored = 0.5 * kn * overlap * overlap;
+    if (ks_over_kn > 0.0) bc.stored += 0.5 * bc.shear.squaredNorm() / (ks_over_kn * kn);
     bc.contact_point = contact_point;
-    bc.force_on_particle = -out.normal_force * normal + bc.shear;
+    bc.force_on_particle = -normal_force * normal + bc.shear;
     bc.torque_on_particle = arm.cross(bc.force_on_particle);
   }
 }
@@ -798,14 +891,14 @@ void Simulation::gather_forces() {
     b.torque.setZero();
   }
   const std::size_t n_walls = walls.size();
-  double friction = 0.0;
+  double friction = 0.0, plastic = 0.0;
   for (const BodyContact& bc : body_contacts) {
     friction += bc.dissipated;
-    if (bc.overlap <= 0.0) continue;
+    plastic += bc.plastic;
+    if (bc.normal_force == 0.0) continue;
     P.force[bc.particle] += bc.force_on_particle;
     P.torque[bc.particle] += bc.torque_on_particle;
-    const double kn = params.concrete.young_pa * P.radius[bc.particle], ks = params.concrete.ks_over_kn * kn;
-    elastic_ += 0.5 * kn * bc.overlap * bc.overlap + (ks > 0.0 ? 0.5 * bc.shear.squaredNorm() / ks : 0.0);
+    elastic_ += bc.stored;
     if (bc.body < n_walls) {
       walls[bc.body].force -= bc.force_on_particle;
     } else {
@@ -815,6 +908,7 @@ void Simulation::gather_forces() {
     }
   }
   energy.friction += friction;
+  energy.plastic += plastic;
 }
 
 void Simulation::integrate() {
@@ -828,8 +922,10 @@ void Simulation::integrate() {
   // positions at the build is kept: 24 bytes per DE, and a stream per step).
   struct Partial {
     std::array<double, 4> acc{};
+    std::array<double, 4> damping_by_region{};
     double max_speed2 = 0.0;
   };
+  const std::uint8_t* const region = damping_region.size() == P.size() ? damping_region.data() : nullptr;
   std::vector<Partial> partial(block_count(P.size()));
   // The per-DE arithmetic is a vectorised kernel (core/integrate_kernel.cpp);
   // each DE's energy terms go to a small buffer and are then summed here in DE
@@ -857,6 +953,7 @@ void Simulation::integrate() {
       for (int q = 0; q < count; ++q) {
         acc[0] += terms.kinetic[q];
         acc[1] -= terms.damping[q];
+        if (region) part.damping_by_region[region[chunk + q] & 3u] -= terms.damping[q];
         acc[2] += terms.gravity[q];
         acc[3] -= terms.boundary[q];
         part.max_speed2 = std::max(part.max_speed2, terms.speed2[q]);
@@ -865,13 +962,16 @@ void Simulation::integrate() {
   });
   std::array<double, 4> sums{};
   double max_speed2 = 0.0;
+  std::array<double, 4> damping_by_region{};
   for (const Partial& part : partial) {
     for (int a = 0; a < 4; ++a) sums[a] += part.acc[a];
+    for (int a = 0; a < 4; ++a) damping_by_region[a] += part.damping_by_region[a];
     max_speed2 = std::max(max_speed2, part.max_speed2);
   }
   double kinetic = sums[0];
   const EnergyLedger before = energy;
   energy.damping += sums[1];
+  for (int a = 0; a < 4; ++a) energy.damping_by_region[a] += region ? damping_by_region[a] : a == 0 ? sums[1] : 0.0;
   energy.gravity_work += sums[2];
   energy.boundary_work += sums[3];
   // |x(t) - x(build)| <= sum over the steps of |v| dt <= sum of max |v| dt: a bound,
@@ -934,11 +1034,18 @@ double Simulation::compute_elastic_energy() const {
     const LinkHistory& h = s.history[k];
     switch (s.history[k].kind) {
       case InteractionKind::Contact: {
-        const double overlap = contact_distance(h, ri, rj, plastic_closure_of(k)) - distance;
-        if (overlap <= 0.0) return;
+        const double reference = contact_reference(h, ri, rj);
         const double kn = contact_kn(i, j);
         const double ks = ks_over_kn * kn;
-        acc[0] += 0.5 * kn * overlap * overlap + (ks > 0.0 ? 0.5 * s.shear_force[k].squaredNorm() / ks : 0.0);
+        const double shear_energy = ks > 0.0 ? 0.5 * s.shear_force[k].squaredNorm() / ks : 0.0;
+        if (h.max_closure > 0.0) {  // a compacted contact (concrete.contact_hardening)
+          const ConcreteLinkConstants c = concrete_link_constants(ri, rj, reference, params.concrete, tan_friction_);
+          acc[0] += concrete_contact_stored_energy(c, h, reference - distance) + shear_energy;
+          return;
+        }
+        const double overlap = reference - distance;
+        if (overlap <= 0.0) return;
+        acc[0] += 0.5 * kn * overlap * overlap + shear_energy;
         return;
       }
       case InteractionKind::ConcreteLink: {
@@ -996,6 +1103,9 @@ double Simulation::estimate_critical_dt(double contact_margin) const {
   if (n == 0) return 1.0;
   const double ks_over_kn = params.concrete.ks_over_kn;
   const double stiffest = params.concrete.law == ConcreteLaw::Hardening ? std::max(1.0, 1.0 / params.concrete.zeta2) : 1.0;
+  // Contacts that compact reach K_n / zeta2 on CD too.
+  const double contact_stiffest = params.concrete.contact_hardening ? stiffest : 1.0;
+  const double body_stiffest = params.missile.contact_hardening ? stiffest : 1.0;
   std::vector<double> lambda_translation(n, 0.0), lambda_rotation(n, 0.0);
   auto add_pair = [&](Index i, Index j, double kn, double ks, double kr) {
     const double mi = P.mass[i], mj = P.mass[j], Ii = P.inertia(i), Ij = P.inertia(j);
@@ -1012,7 +1122,7 @@ double Simulation::estimate_critical_dt(double contact_margin) const {
     switch (interactions.history[k].kind) {
       case InteractionKind::Contact:
         if ((P.position[j] - P.position[i]).norm() >= P.radius[i] + P.radius[j] + contact_margin) break;
-        add_pair(i, j, contact_kn(i, j), ks_over_kn * contact_kn(i, j), 0.0);
+        add_pair(i, j, contact_stiffest * contact_kn(i, j), ks_over_kn * contact_kn(i, j), 0.0);
         break;
       case InteractionKind::ConcreteLink: {
         const ConcreteLinkConstants c = concrete_link_constants(P.radius[i], P.radius[j], d_init, params.concrete, tan_friction_);
@@ -1033,9 +1143,9 @@ double Simulation::estimate_critical_dt(double contact_margin) const {
     const double m = P.mass[p], I = P.inertia(p), r = P.radius[p];
     // One contact with a DE of the same size (for DEs with no neighbour yet), and
     // the wall and body contacts (K_n = E R, immovable partner).
-    const double own_t = 2.0 * std::max(kn, ks) / m + 2.0 * ks * r / std::sqrt(m * I);
+    const double own_t = 2.0 * std::max(contact_stiffest * kn, ks) / m + 2.0 * ks * r / std::sqrt(m * I);
     const double own_r = 2.0 * ks * r * r / I + 2.0 * ks * r / std::sqrt(I * m);
-    const double wall_t = std::max(kn, ks) / m + ks * r / std::sqrt(m * I);
+    const double wall_t = std::max(body_stiffest * kn, ks) / m + ks * r / std::sqrt(m * I);
     const double wall_r = ks * r * r / I + ks * r / std::sqrt(I * m);
     lambda_max = std::max({lambda_max, lambda_translation[p] + wall_t, lambda_rotation[p] + wall_r, own_t, own_r});
   }

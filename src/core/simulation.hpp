@@ -2,6 +2,8 @@
 // walls and rigid bodies, advanced by a leapfrog scheme with Cundall damping.
 // Scenarios build a Simulation, call initialise(), then step() and read results.
 #pragma once
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include "core/bodies.hpp"
@@ -22,6 +24,8 @@ struct EnergyLedger {
   double rupture = 0.0;        // energy stored in links at the moment they break
   double boundary_work = 0.0;  // by fixed DEs with a velocity and by walls
   double gravity_work = 0.0;
+  // The damping split by the regions of Simulation::damping_region (their sum is `damping`).
+  std::array<double, 4> damping_by_region{};
   double dissipated() const { return damping + friction + plastic + rupture; }
 };
 
@@ -87,6 +91,12 @@ class Simulation {
   // the slab builder. When empty, steel DEs whose centres are within 1e-6 of
   // touching (R_i + R_j) get a rebar link (CSV import has no bar numbers).
   std::vector<CandidatePair> rebar_pairs;
+
+  // Optional, per DE: the region (0 to 3) whose damping ledger entry,
+  // EnergyLedger::damping_by_region, takes its damping (a scenario's labels:
+  // the impact's are the missile's neighbourhood, the span near the fixed
+  // border and the rest). Empty: all in region 0.
+  std::vector<std::uint8_t> damping_region;
 
  private:
   void rebuild_neighbours();

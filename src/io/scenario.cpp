@@ -331,6 +331,9 @@ const std::vector<Rule<Params>>& param_rules() {
     r.push_back(real("concrete.interaction_range", field(&P::concrete, &Con::interaction_range),
                      at_least(1.0)));
     r.push_back(boolean("concrete.shear_breaks_link", field(&P::concrete, &Con::shear_breaks_link)));
+    r.push_back(boolean("concrete.contact_hardening", field(&P::concrete, &Con::contact_hardening)));
+    r.push_back(choice("concrete.tension_origin", field(&P::concrete, &Con::tension_origin),
+                       {{"plastic", TensionOrigin::Plastic}, {"initial", TensionOrigin::Initial}}));
 
     r.push_back(real("steel.young_pa", field(&P::steel, &Ste::young_pa), positive()));
     r.push_back(real("steel.yield_pa", field(&P::steel, &Ste::yield_pa), positive()));
@@ -350,10 +353,10 @@ const std::vector<Rule<Params>>& param_rules() {
     r.push_back(real("missile.crh", field(&P::missile, &Mis::crh), at_least(0.5)));
     r.push_back(real("missile.friction_deg", field(&P::missile, &Mis::friction_deg), angle_deg()));
     r.push_back(real("missile.standoff_m", field(&P::missile, &Mis::standoff_m), non_negative()));
+    r.push_back(boolean("missile.contact_hardening", field(&P::missile, &Mis::contact_hardening)));
 
     r.push_back(vector("slab.size_m", field(&P::slab, &SlabParams::size_m), positive(), Direction::Any));
     r.push_back(real("slab.fixed_border_m", field(&P::slab, &SlabParams::fixed_border_m), non_negative()));
-    r.push_back(real("slab.bulk_density_kg_m3", field(&P::slab, &SlabParams::bulk_density_kg_m3), non_negative()));
 
     r.push_back(boolean("rebar.enabled", field(&P::rebar, &RebarParams::enabled)));
     r.push_back(integer("rebar.bars_per_layer", field(&P::rebar, &RebarParams::bars_per_layer), 1, 10000));

@@ -181,7 +181,7 @@ void write_links_vtu(const std::string& path, const Simulation& sim) {
     if (!(s.history[k].flags & (kWasCohesive | kWasSteel))) continue;
     lines.push_back(s.first[k]);
     lines.push_back(s.second[k]);
-    state.values.push_back(static_cast<double>(s.history[k].state));
+    state.values.push_back(static_cast<double>(reported_state(s.history[k])));
     force.values.push_back(s.normal_force.empty() ? 0.0 : s.normal_force[k]);
     kind.values.push_back(static_cast<double>(s.history[k].kind));
   }

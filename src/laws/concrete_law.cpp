@@ -9,7 +9,17 @@ double concrete_stored_energy(const ConcreteLinkConstants& c, const LinkHistory&
   LinkHistory probe = h;
   const double force = concrete_normal_force(c, probe, opening);
   const double opening_from_origin = opening + plastic_closure(c, probe);
+  // In tension from D_init the unloading line runs through D_init (no force while slack).
+  if (c.tension_from_initial && opening_from_origin > 0.0) return 0.5 * force * opening;
   return 0.5 * force * opening_from_origin;  // F and w have the same sign on every branch
+}
+
+double concrete_contact_stored_energy(const ConcreteLinkConstants& c, const LinkHistory& h, double closure) {
+  LinkHistory probe = h;
+  const double force = concrete_contact_force(c, probe, closure);
+  if (force == 0.0) return 0.0;
+  const double stiffness = probe.max_closure > 0.0 ? unloading_stiffness(c, probe.max_closure) : c.normal_stiffness;
+  return 0.5 * force * force / stiffness;
 }
 
 double shear_moment_stored_energy(const Vec3& shear, const Vec3& moment, double shear_stiffness,

@@ -47,6 +47,7 @@ struct ConcreteLinkConstants {
   double moment_limit_ratio;     // eta: |M| <= eta |F| R_avg
   bool brittle;                  // SPEC 3.5: no BC/CD, compression stays on K_n
   bool shear_breaks_link;        // SPEC 3.2: a sliding link loses its cohesion
+  bool tension_from_initial;     // tension measured from D_init, not from the plastic origin
 };
 
 // The material's share of those constants, with the divisions by the law
@@ -59,7 +60,7 @@ struct ConcreteMaterial {
   double sigma_c1_pa, eps_c2, inverse_zeta1, inverse_zeta2, unload_ratio;
   double tension_ratio, rupture_factor, inverse_softening;  // rupture_factor = 1 + zeta
   double cohesion_pa, tan_friction, moment_limit;
-  bool brittle, shear_breaks_link;
+  bool brittle, shear_breaks_link, contact_hardening, tension_from_initial;
 };
 
 // tan_friction = tan(phi) is passed in so that an engine can compute it once
@@ -82,6 +83,8 @@ inline ConcreteMaterial concrete_material(const ConcreteParams& p, double tan_fr
   m.moment_limit = p.moment_limit;
   m.brittle = p.law == ConcreteLaw::Brittle;
   m.shear_breaks_link = p.shear_breaks_link;
+  m.contact_hardening = p.contact_hardening;
+  m.tension_from_initial = p.tension_origin == TensionOrigin::Initial;
   return m;
 }
 
@@ -112,6 +115,7 @@ inline ConcreteLinkConstants concrete_link_constants(double r1, double r2, doubl
   c.moment_limit_ratio = m.moment_limit;
   c.brittle = m.brittle;
   c.shear_breaks_link = m.shear_breaks_link;
+  c.tension_from_initial = m.tension_from_initial;
   return c;
 }
 
@@ -135,9 +139,13 @@ inline double compression_envelope(const ConcreteLinkConstants& c, double closur
 }
 
 // Slope of the unloading/reloading line from delta_max (SPEC 3.1):
-// K_u = max(kappa_u K_n, |F_max|/delta_max). Only meaningful once hardened.
+// K_u = max(kappa_u K_n, |F_max|/delta_max), and, from CD, at least CD's own
+// slope K_n/zeta2: a softer line would run above the envelope, so that a cycle
+// into CD and back would give out more work than it took (docs/model-laws.md).
+// Only meaningful once hardened.
 inline double unloading_stiffness(const ConcreteLinkConstants& c, double max_closure) {
-  return std::max(c.unload_ratio * c.normal_stiffness, compression_envelope(c, max_closure) / max_closure);
+  const double stiffness = std::max(c.unload_ratio * c.normal_stiffness, compression_envelope(c, max_closure) / max_closure);
+  return max_closure > c.compaction_closure ? std::max(stiffness, c.hardening2_stiffness) : stiffness;
 }
 
 // delta_p = delta_max - |F_max|/K_u >= 0, the closure left at zero force; 0 for
@@ -194,24 +202,63 @@ inline double concrete_normal_force(const ConcreteLinkConstants& c, LinkHistory&
     return c.normal_stiffness * opening_from_origin;
   }
 
-  if (opening_from_origin > c.rupture_opening) {  // past w_r: the force is 0 there, so no jump
+  // Tension, from the plastic origin (SPEC 3.1), or from D_init with
+  // concrete.tension_origin = "initial": a compacted link is then slack (no
+  // force) between its plastic origin and D_init (docs/model-laws.md).
+  double w = opening_from_origin;
+  if (c.tension_from_initial) {
+    if (opening <= 0.0) {
+      h.state = LinkState::Unloading;  // only a hardened link gets here
+      return 0.0;
+    }
+    w = opening;
+  }
+  if (w > c.rupture_opening) {  // past w_r: the force is 0 there, so no jump
     h.state = LinkState::Broken;
     h.flags |= kEverSoftened;
     return 0.0;
   }
-  if (opening_from_origin > c.tensile_opening && opening_from_origin >= h.max_opening) {
-    h.max_opening = opening_from_origin;
+  if (w > c.tensile_opening && w >= h.max_opening) {
+    h.max_opening = w;
     h.flags |= kEverSoftened;
     h.state = LinkState::Softening;
-    return softening_force(c, opening_from_origin);
+    return softening_force(c, w);
   }
-  if (h.max_opening > 0.0) {  // damaged: secant through the plastic origin and (w_max, F(w_max))
+  if (h.max_opening > 0.0) {  // damaged: secant through the tensile origin and (w_max, F(w_max))
     h.state = LinkState::Softening;
-    return softening_force(c, h.max_opening) / h.max_opening * opening_from_origin;
+    return softening_force(c, h.max_opening) / h.max_opening * w;
   }
   h.state = h.max_closure > 0.0 ? LinkState::Unloading : LinkState::Elastic;  // AE
-  return c.normal_stiffness * opening_from_origin;
+  return c.normal_stiffness * w;
 }
+
+// Normal force of a frictional contact between concrete DEs (a broken link, or a
+// pair that was never linked) with the compaction envelope of SPEC 3.1
+// (`concrete.contact_law = "hardening"`; docs/model-laws.md): the compression
+// branches of concrete_normal_force measured on the contact's closure g = D_ref
+// - D >= 0 from its reference distance D_ref (the constants c are built with
+// d_init = D_ref), and no tension: once g falls to its plastic closure delta_p
+// the pair is apart (F = 0) and the history stays. h.max_closure is the
+// contact's own delta_max, h.state its branch (Elastic on AB, Hardening1/2 on
+// the envelope, Unloading on the K_u line), kEverHardened set on the envelope.
+inline double concrete_contact_force(const ConcreteLinkConstants& c, LinkHistory& h, double closure) {
+  if (!c.brittle && closure > c.yield_closure && closure >= h.max_closure) {
+    h.max_closure = closure;
+    h.flags |= kEverHardened;
+    h.state = closure > c.compaction_closure ? LinkState::Hardening2 : LinkState::Hardening1;
+    return -compression_envelope(c, closure);
+  }
+  if (h.max_closure > 0.0) {
+    h.state = LinkState::Unloading;
+    const double from_origin = closure - plastic_closure(c, h);
+    return from_origin > 0.0 ? -unloading_stiffness(c, h.max_closure) * from_origin : 0.0;
+  }
+  return closure > 0.0 ? -c.normal_stiffness * closure : 0.0;
+}
+
+// Elastic energy (J) of that contact's normal spring at closure g, for a history
+// already updated at g: F^2 / (2 K) on its unloading line (K_u, or K_n on AB).
+double concrete_contact_stored_energy(const ConcreteLinkConstants& c, const LinkHistory& h, double closure);
 
 // Elastic energy (J) the normal spring would give back if unloaded to zero force
 // along its current unloading path, for a history h already updated at opening

@@ -39,11 +39,14 @@ enum LinkFlag : std::uint8_t {
   // (docs/performance.md). Cleared when one of them stops being frozen, and at
   // the rebuild after DEs were moved from outside the step (request_rebuild).
   kFrozenAtRest = 1u << 4,
+  kBrokeInShear = 1u << 5,  // the link lost its cohesion by sliding (SPEC 3.2), not in tension
 };
 
-// History of the normal law of one interaction, and its kind. For frictional
-// contacts only `state`/`flags` matter (a broken link keeps state Broken and its
-// flags). Packed to 4-byte alignment: 28 bytes instead of 32 (the store holds
+// History of the normal law of one interaction, and its kind. For a frictional
+// contact: d_init is its reference distance (0 for a pair never linked: R_i +
+// R_j; a broken link: the distance at which it carried no force), max_closure
+// its own delta_max when contacts harden, state its branch; a broken link keeps
+// its flags. Packed to 4-byte alignment: 28 bytes instead of 32 (the store holds
 // one per interaction; docs/performance.md). x86-64 loads a double at any
 // address, and every access goes through the struct, so the compiler knows.
 #pragma pack(push, 4)
@@ -58,5 +61,15 @@ struct LinkHistory {
 };
 #pragma pack(pop)
 static_assert(sizeof(LinkHistory) == 28, "LinkHistory is 3 doubles and 3 bytes, 4-byte aligned");
+
+// A cohesive link (concrete or rebar) that has broken: it is a contact now.
+// Its `state` is then the contact's normal-law state; statistics and outputs
+// call it broken.
+inline bool is_broken_link(const LinkHistory& h) {
+  return h.kind == InteractionKind::Contact && (h.flags & (kWasCohesive | kWasSteel));
+}
+
+// The state the statistics and outputs report: Broken for a broken link.
+inline LinkState reported_state(const LinkHistory& h) { return is_broken_link(h) ? LinkState::Broken : h.state; }
 
 }  // namespace demcrete

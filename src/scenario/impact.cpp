@@ -29,6 +29,10 @@ constexpr double kVtkInterval = 0.5e-3;        // s between VTK snapshots by def
 constexpr double kSeriesInterval = 5e-6;       // s between series rows by default
 constexpr double kRestFraction = 0.01;         // of V0: the missile counts as at rest below it
 constexpr double kRestWindow = 1e-3;           // s at rest (or moving back) before the run stops
+// Regions of the damping ledger (Simulation::damping_region).
+constexpr std::uint8_t kSpanRegion = 0, kBorderRegion = 1, kMissileRegion = 2, kFixedRegion = 3;
+// Volume of a bar segment one DE diameter long (pi r^2 2r) over the DE's (4/3 pi r^3).
+constexpr double kRebarSegmentOverSphere = 1.5;
 
 class ImpactRun : public PreparedRun {
  public:
@@ -62,17 +66,33 @@ class ImpactRun : public PreparedRun {
     }
 
     model_ = build_slab(slab, p.rebar, p.packing, static_cast<std::uint64_t>(p.simulation.seed), default_packing_cache());
-    // The concrete DEs' density: the slab's bulk density over the solid fraction.
-    concrete_density_ = slab.bulk_density_kg_m3 > 0.0 && model_.concrete_solid_fraction > 0.0
-                            ? slab.bulk_density_kg_m3 / model_.concrete_solid_fraction
-                            : p.concrete.density_kg_m3;
+    // SPEC 1: the slab weighs what the real one does. The concrete DEs get the
+    // concrete's (bulk) density over their solid fraction; a rebar DE carries the
+    // mass of the bar segment it stands for, a cylinder one diameter long: 3/2 of
+    // its sphere's volume.
+    concrete_density_ = p.concrete.density_kg_m3 / model_.concrete_solid_fraction;
+    rebar_density_ = kRebarSegmentOverSphere * p.steel.density_kg_m3;
     sim_.particles.reserve(model_.centres.size());
     for (std::size_t k = 0; k < model_.centres.size(); ++k) {
       const bool steel = model_.material[k] == Material::Steel;
-      sim_.particles.add(model_.centres[k], model_.radii[k], steel ? p.steel.density_kg_m3 : concrete_density_,
+      sim_.particles.add(model_.centres[k], model_.radii[k], steel ? rebar_density_ : concrete_density_,
                          model_.material[k], model_.fixed[k] != 0);
     }
     sim_.rebar_pairs = model_.rebar_pairs;
+    // The damping ledger's regions (docs/model.md): the DEs that start within one
+    // missile diameter of its axis, the free DEs within one slab thickness of the
+    // fixed border, the rest of the free span; fixed DEs are not damped.
+    sim_.damping_region.resize(model_.centres.size());
+    for (std::size_t k = 0; k < model_.centres.size(); ++k) {
+      const Vec3& x = model_.centres[k];
+      const double to_border =
+          std::min({x.x(), lx - x.x(), x.y(), ly - x.y()}) - slab.fixed_border_m;
+      const double to_axis = std::hypot(x.x() - 0.5 * lx, x.y() - 0.5 * ly);
+      sim_.damping_region[k] = model_.fixed[k]                       ? kFixedRegion
+                               : to_axis < p.missile.diameter_m     ? kMissileRegion
+                               : to_border < h                      ? kBorderRegion
+                                                                    : kSpanRegion;
+    }
 
     // The missile: axis along -z through the slab centre, its nose against the
     // highest DE under it (plus the stand-off).
@@ -129,6 +149,12 @@ class ImpactRun : public PreparedRun {
                                  const RigidBody& b = s.bodies[0];
                                  return 0.5 * b.mass * b.velocity.squaredNorm();
                                }});
+    control.columns.push_back({"damping_missile_zone_j",
+                               [](const Simulation& s) { return s.energy.damping_by_region[kMissileRegion]; }});
+    control.columns.push_back({"damping_border_zone_j",
+                               [](const Simulation& s) { return s.energy.damping_by_region[kBorderRegion]; }});
+    control.columns.push_back({"damping_free_span_j",
+                               [](const Simulation& s) { return s.energy.damping_by_region[kSpanRegion]; }});
     control.columns.push_back({"missile_contacts", [](const Simulation& s) {
                                  double n = 0;
                                  for (const BodyContact& c : s.body_contacts) n += c.normal_force < 0.0;
@@ -198,7 +224,7 @@ class ImpactRun : public PreparedRun {
 
  private:
   void track_fractions(const Simulation& s, const LinkStatistics& st) {
-    const double hardening = st.fraction(st.hardening()), tension = st.fraction(st.in_tension);
+    const double hardening = st.hardening_fraction(), tension = st.tension_fraction();
     if (hardening > hardening_max_) {
       hardening_max_ = hardening;
       time_of_hardening_max_ = s.time;
@@ -236,7 +262,7 @@ class ImpactRun : public PreparedRun {
       if (!(hist.flags & (kWasCohesive | kWasSteel))) continue;
       const Vec3 mid = 0.5 * (P.position[s.first[k]] + P.position[s.second[k]]);
       if (std::fabs(mid.y() - y_mid) > band) continue;
-      links << fmt::format("{:.6g},{:.6g},{},{},{:.6g},{}\n", mid.x(), mid.z(), link_state_name(hist.state),
+      links << fmt::format("{:.6g},{:.6g},{},{},{:.6g},{}\n", mid.x(), mid.z(), link_state_name(reported_state(hist)),
                            (hist.flags & kEverHardened) ? 1 : 0, s.normal_force[k], (hist.flags & kWasSteel) ? 1 : 0);
     }
   }
@@ -265,6 +291,7 @@ class ImpactRun : public PreparedRun {
     j["tension_fraction_max"] = tension_max_;
     j["time_of_tension_fraction_max_s"] = time_of_tension_max_;
     j["broken_fraction"] = final_stats_.fraction(final_stats_.broken);
+    j["broken_in_shear_fraction"] = final_stats_.fraction(final_stats_.broken_in_shear);
     j["n_concrete_links_initial"] = final_stats_.initial_cohesive;
 
     // Concrete thrown out beyond either face by more than the largest radius.
@@ -290,6 +317,14 @@ class ImpactRun : public PreparedRun {
     const std::vector<double> layers = p.rebar.enabled ? rebar_layer_heights(p.slab, p.rebar) : std::vector<double>{};
     std::vector<double> layer_depths;  // from the front face, for the penetration plot
     for (double z : layers) layer_depths.push_back(face_z_ - p.missile.standoff_m - z);
+    // The slab's mass (SPEC 6), DEs fixed or free, from the masses the DEs were given.
+    double concrete_mass = 0.0, rebar_mass = 0.0;
+    for (std::size_t k = 0; k < P.size(); ++k) (P.material[k] == Material::Steel ? rebar_mass : concrete_mass) += P.mass[k];
+    j["slab_mass_kg"] = concrete_mass + rebar_mass;
+    j["damping_by_region_j"] = {{"missile_zone", sim_.energy.damping_by_region[kMissileRegion]},
+                                {"border_zone", sim_.energy.damping_by_region[kBorderRegion]},
+                                {"free_span", sim_.energy.damping_by_region[kSpanRegion]},
+                                {"fixed", sim_.energy.damping_by_region[kFixedRegion]}};
     j["slab"] = {{"size_m", p.slab.size_m},
                  {"thickness_m", thickness_},
                  {"n_concrete_des", model_.n_concrete},
@@ -298,7 +333,11 @@ class ImpactRun : public PreparedRun {
                  {"concrete_removed_for_rebar", model_.removed_for_rebar},
                  {"concrete_solid_fraction", model_.concrete_solid_fraction},
                  {"concrete_de_density_kg_m3", concrete_density_},
-                 {"concrete_bulk_density_kg_m3", concrete_density_ * model_.concrete_solid_fraction},
+                 {"rebar_de_density_kg_m3", rebar_density_},
+                 {"concrete_volume_m3", model_.concrete_volume},
+                 {"rebar_volume_m3", model_.rebar_volume},
+                 {"concrete_mass_kg", concrete_mass},
+                 {"rebar_mass_kg", rebar_mass},
                  {"max_concrete_steel_overlap_ratio", model_.max_overlap_ratio},
                  {"reinforcement_pct_each_way_each_face", reinforcement},
                  {"rebar_layer_depths_m", layer_depths},
@@ -332,6 +371,7 @@ class ImpactRun : public PreparedRun {
   Vec3 tip0_ = Vec3::Zero();
   Vec3 direction_ = -Vec3::UnitZ();
   double concrete_density_ = 0.0;  // kg/m^3, of the concrete DEs
+  double rebar_density_ = 0.0;     // kg/m^3, of the rebar DEs
   double face_z_ = 0.0, rear_z_ = 0.0, thickness_ = 0.0, missile_length_ = 0.0;
   double rest_since_ = -1.0;  // s, time since which the missile has been at rest (< 0: moving)
   double max_penetration_ = 0.0, time_of_max_penetration_ = 0.0;

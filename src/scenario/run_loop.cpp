@@ -33,8 +33,8 @@ std::vector<SeriesColumn> standard_series_columns() {
 }
 
 std::vector<SeriesColumn> link_series_columns(LinkSampleHook on_sample) {
-  // Fractions of the initial concrete cohesive links (SPEC 3.1, 6); the
-  // statistics are computed once per sample and shared by the columns.
+  // The paper's counts and the states of the initial concrete links (SPEC 3.1,
+  // 6); the statistics are computed once per sample and shared by the columns.
   struct Cache {
     const Simulation* sim = nullptr;
     std::int64_t step = -1;
@@ -50,18 +50,24 @@ std::vector<SeriesColumn> link_series_columns(LinkSampleHook on_sample) {
     }
     return cache->stats;
   };
-  auto column = [stats](std::string header, auto count) {
-    return SeriesColumn{std::move(header), [stats, count](const Simulation& s) {
-                          const LinkStatistics& st = stats(s);
-                          return st.fraction(count(st));
-                        }};
+  auto column = [stats](std::string header, auto value) {
+    return SeriesColumn{std::move(header), [stats, value](const Simulation& s) { return value(stats(s)); }};
   };
-  auto state = [](LinkState ls) { return [ls](const LinkStatistics& st) { return st.by_state[static_cast<int>(ls)]; }; };
+  auto of_initial = [](auto count) { return [count](const LinkStatistics& st) { return st.fraction(count(st)); }; };
+  auto state = [of_initial](LinkState ls) {
+    return of_initial([ls](const LinkStatistics& st) { return st.by_state[static_cast<int>(ls)]; });
+  };
   return {
-      column("hardening_fraction", [](const LinkStatistics& st) { return st.hardening(); }),
-      column("hardening_ever_fraction", [](const LinkStatistics& st) { return st.ever_hardened; }),
-      column("tension_fraction", [](const LinkStatistics& st) { return st.in_tension; }),
-      column("broken_fraction", [](const LinkStatistics& st) { return st.broken; }),
+      // The paper's counts (docs/model.md), over the interactions carrying force now.
+      column("hardening_fraction", [](const LinkStatistics& st) { return st.hardening_fraction(); }),
+      column("tension_fraction", [](const LinkStatistics& st) { return st.tension_fraction(); }),
+      column("carrying_interactions", [](const LinkStatistics& st) { return static_cast<double>(st.carrying); }),
+      // Other readings, over the concrete links created at t = 0.
+      column("hardening_now_link_fraction", of_initial([](const LinkStatistics& st) { return st.hardening_now(); })),
+      column("hardening_ever_fraction", of_initial([](const LinkStatistics& st) { return st.ever_hardened; })),
+      column("tension_link_fraction", of_initial([](const LinkStatistics& st) { return st.in_tension; })),
+      column("broken_fraction", of_initial([](const LinkStatistics& st) { return st.broken; })),
+      column("broken_in_shear_fraction", of_initial([](const LinkStatistics& st) { return st.broken_in_shear; })),
       column("elastic_fraction", state(LinkState::Elastic)),
       column("hardening1_fraction", state(LinkState::Hardening1)),
       column("hardening2_fraction", state(LinkState::Hardening2)),

@@ -46,6 +46,13 @@ check(s["max_penetration_m"] <= v0 * t[-1] - standoff + 1e-9, "penetration beyon
 check(s["perforated"] is False, "perforated although v0 t is less than the thickness")
 check(s["slab"]["max_concrete_steel_overlap_ratio"] <= 1e-3 + 1e-12, "concrete overlapping a bar")
 check(s["slab"]["n_rebar_des"] == 4 * 6 * 36, "rebar DEs")
+# SPEC 1: the slab weighs what the real one does: the concrete's bulk density
+# (2400 kg/m^3) over the slab less its bars, plus the bars (steel, 7850 kg/m^3)
+# as cylinders of 5 mm radius one diameter long per rebar DE.
+size = s["slab"]["size_m"]
+bars = s["slab"]["n_rebar_des"] * math.pi * 0.005 ** 2 * 0.010
+real = 2400.0 * (size[0] * size[1] * size[2] - bars) + 7850.0 * bars
+check(abs(s["slab_mass_kg"] - real) <= 1e-9 * real, f"slab mass {s['slab_mass_kg']} kg, expected {real} kg")
 
 # Sections, damage per DE, missile surface.
 n = s["n_particles"]
