@@ -1,4 +1,4 @@
-// Bonded assemblies through the engine (issue 3): a rebar bar pulled apart, the
+// Bonded assemblies through the engine: a rebar bar pulled apart, the
 // energy balance of bonded chains and blocks through plasticity and rupture, and
 // the speed of a compression pulse along a bonded FCC bar.
 #include <gtest/gtest.h>

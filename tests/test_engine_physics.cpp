@@ -1,4 +1,4 @@
-// Engine physics against hand-worked solutions (issue 2).
+// Engine physics against hand-worked solutions.
 #include <gtest/gtest.h>
 
 #include <cmath>

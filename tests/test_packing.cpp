@@ -1,4 +1,4 @@
-// Dense polydisperse packings (SPEC 4, issue 4): density, radii, overlaps,
+// Dense polydisperse packings (SPEC 4): density, radii, overlaps,
 // isotropy, no layering away from the walls, determinism, cache.
 #include <gtest/gtest.h>
 

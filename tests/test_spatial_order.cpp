@@ -1,4 +1,4 @@
-// The Morton order the slab builder gives its concrete DEs (issue 6: memory
+// The Morton order the slab builder gives its concrete DEs (memory
 // locality of the force loop).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Invariants of the time step's organisation (issue 6, docs/performance.md):
+// Invariants of the time step's organisation (docs/performance.md):
 // the same bits whatever the thread count, whatever the moment the Verlet list
 // is rebuilt, and a per-DE index that matches the store.
 #include <gtest/gtest.h>

@@ -125,7 +125,8 @@ def plot_penetrations(runs, path):
 
 
 def plot_hardening(runs, path):
-    """The fraction (%) of concrete links in hardening (solid) and ever hardened (dashed) versus time."""
+    """The paper's hardening count (%, solid: the interactions carrying force that have reached the
+    hardening stage, docs/model.md) and the initial links ever hardened (dashed) versus time."""
     fig, ax = plt.subplots(figsize=(8.5, 5.0), dpi=120)
     drawn = False
     for run in runs:
@@ -133,10 +134,10 @@ def plot_hardening(runs, path):
             warn(f"{run.folder}: series.csv lacks hardening_fraction, left out of {os.path.basename(path)}")
             continue
         t = run.series["t_s"] * 1e3
-        (line,) = ax.plot(t, run.series["hardening_fraction"] * 100, lw=1.7, label=f"{run.label}: in hardening")
+        (line,) = ax.plot(t, run.series["hardening_fraction"] * 100, lw=1.7, label=f"{run.label}: reached hardening")
         if "hardening_ever_fraction" in run.series:
             ax.plot(t, run.series["hardening_ever_fraction"] * 100, lw=1.2, ls="--", color=line.get_color(),
-                    label=f"{run.label}: ever hardened")
+                    label=f"{run.label}: initial links ever hardened")
         drawn = True
     if not drawn:
         plt.close(fig)
@@ -144,8 +145,8 @@ def plot_hardening(runs, path):
     ax.grid(True, alpha=0.3)
     ax.set_ylim(bottom=0)
     ax.set_xlabel("time (ms)")
-    ax.set_ylabel("fraction of initial concrete links (%)")
-    ax.set_title("concrete links in hardening")
+    ax.set_ylabel("fraction (%)")
+    ax.set_title("the concrete's interactions in hardening")
     ax.legend(fontsize=8)
     save(fig, path)
     return True

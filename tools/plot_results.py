@@ -194,22 +194,22 @@ def plot_energy(series, summary, name, path):
 
 
 LINK_COLUMNS = [
-    ("hardening_fraction", "hardening now", "tab:orange", "-"),
-    ("hardening_ever_fraction", "hardening ever", "tab:orange", "--"),
-    ("tension_fraction", "in tension", "tab:blue", "-"),
-    ("broken_fraction", "broken", "black", "-"),
+    ("hardening_fraction", "reached hardening (of those carrying force)", "tab:orange", "-"),
+    ("hardening_ever_fraction", "links ever hardened (of the initial links)", "tab:orange", "--"),
+    ("tension_fraction", "in tension (of those carrying force)", "tab:blue", "-"),
+    ("broken_fraction", "links broken (of the initial links)", "black", "-"),
 ]
 
 
 def plot_link_states(series, summary, name, path):
     t, = need(series, "t_s")
     x, xlabel = time_axis(t)
-    fig, ax = new_figure(f"{name}: cohesive link states")
+    fig, ax = new_figure(f"{name}: the concrete's interactions")
     for column, label, colour, style in LINK_COLUMNS:
         if column in series:
             ax.plot(x, series[column] * 100, label=label, color=colour, ls=style, lw=1.6)
     ax.set_xlabel(xlabel)
-    ax.set_ylabel("fraction of initial cohesive links (%)")
+    ax.set_ylabel("fraction (%)")
     ax.set_ylim(bottom=0)
     ax.legend(fontsize=9)
     save(fig, path)
@@ -431,26 +431,27 @@ def zoom_span(t_end):
 
 
 def plot_link_fractions(series, summary, name, path):
-    """Fractions (%) of the initial concrete cohesive links in hardening, in tension and ever
-    hardened versus time, the whole run and a zoom on its start (the paper's Fig. 10)."""
+    """The paper's counts (%) versus time, the whole run and a zoom on its start (its Fig. 10):
+    the interactions carrying force that have reached the hardening stage and those in
+    tension (docs/model.md), with the initial links ever hardened for comparison."""
     (t,) = need(series, "t_s")
     curves = [(c, label, colour, style) for c, label, colour, style in [
-        ("hardening_fraction", "in hardening (hardening1 + hardening2)", "tab:red", "-"),
+        ("hardening_fraction", "reached the hardening stage", "tab:red", "-"),
         ("tension_fraction", "in tension", "tab:blue", "-"),
-        ("hardening_ever_fraction", "ever hardened", "tab:red", "--"),
+        ("hardening_ever_fraction", "initial links ever hardened", "tab:red", "--"),
     ] if c in series]
     if not curves:
         raise Skip("series.csv lacks hardening_fraction, tension_fraction and hardening_ever_fraction")
     span = zoom_span(float(t[-1]))
     fig, (ax, zoom) = plt.subplots(1, 2, figsize=(12.0, 4.8), dpi=120, gridspec_kw={"width_ratios": [3, 2]})
-    fig.suptitle(f"{name}: state of the concrete cohesive links")
+    fig.suptitle(f"{name}: the concrete's interactions (the paper's counts)")
     inside = t <= span * 1.0000001
     for axis, keep in ((ax, slice(None)), (zoom, inside)):
         for column, label, colour, style in curves:
             axis.plot(t[keep] * 1e3, series[column][keep] * 100, color=colour, ls=style, lw=1.6, label=label)
         axis.grid(True, alpha=0.3)
         axis.set_xlabel("time (ms)")
-        axis.set_ylabel("fraction of initial concrete links (%)")
+        axis.set_ylabel("fraction (%)")
         axis.set_ylim(bottom=0)
     hmax, at = number(summary, "hardening_fraction_max"), number(summary, "time_of_hardening_fraction_max_s")
     if hmax is not None and at is not None:
@@ -513,17 +514,21 @@ LINK_CATEGORIES = [
     ("broken", "broken", "black", 1.0),
     ("softening", "softening", "tab:orange", 1.6),
     ("hardening", "hardening (hardening1, hardening2)", "tab:red", 1.6),
+    ("reached", "reached the hardening stage, carrying force (the paper's count)", "darkred", 1.8),
 ]
 
 
-def link_categories(state, force, steel):
-    """The LINK_CATEGORIES key of each link: rebar first, then broken, hardening, softening,
-    tension (normal force > 0), and the rest in compression."""
+def link_categories(state, force, steel, reached=None):
+    """The LINK_CATEGORIES key of each link: rebar first, then the interactions of the
+    paper's hardening count (when the section has the column), broken, hardening,
+    softening, tension (normal force > 0), and the rest in compression."""
     state = np.array([str(s) for s in state], dtype=object)
     out = np.where(force > 0, "tension", "compression").astype(object)
     out[state == "softening"] = "softening"
     out[(state == "hardening1") | (state == "hardening2")] = "hardening"
     out[state == "broken"] = "broken"
+    if reached is not None:
+        out[reached > 0.5] = "reached"
     out[steel > 0.5] = "rebar"
     return out
 
@@ -566,7 +571,7 @@ def plot_link_section(series, summary, name, csv_path, path):
     if len(x) == 0:
         raise Skip(f"{csv_path}: no links")
     thickness, size, _ = slab_geometry(summary)
-    category = link_categories(state, force, steel)
+    category = link_categories(state, force, steel, table.get("reached_hardening"))
     x_lo, x_hi = (0.0, size[0]) if size is not None else (float(np.min(x)), float(np.max(x)))
     x_centre = 0.5 * (x_lo + x_hi)
     t_section = meta.get("t_s")
@@ -594,8 +599,8 @@ def plot_link_section(series, summary, name, csv_path, path):
     plane = f"y = {where:.4g} m" if isinstance(where, float) else "mid-plane"
     if isinstance(band, float):
         plane += f" ± {band * 1e3:.3g} mm"
-    axes[0].set_title(f"{name}: cohesive links in the section {plane}, {when}\n"
-                      f"{n} link midpoints" + (", whole slab" if zoomed else ""), fontsize=10)
+    axes[0].set_title(f"{name}: links and compacted contacts in the section {plane}, {when}\n"
+                      f"{n} midpoints" + (", whole slab" if zoomed else ""), fontsize=10)
     if zoomed:
         half = 0.3
         keep = np.abs(x - x_centre) <= half + 0.01

@@ -1,6 +1,6 @@
 // A memory order that follows space: DEs close together get close indices, so
 // that the force loop, which runs over each DE's interactions, finds the
-// partners' data in the caches (issue 6). Builders that produce DEs in another
+// partners' data in the caches. Builders that produce DEs in another
 // order (the packing sorts them by radius, largest first) apply it.
 #pragma once
 #include <cstddef>

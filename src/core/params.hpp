@@ -35,8 +35,11 @@ struct ConcreteParams {            // [concrete]
   bool shear_breaks_link = true;
   // Contacts between concrete DEs (broken links, pairs never linked) compact on
   // the envelope of SPEC 3.1 instead of staying elastic (docs/model-laws.md).
-  bool contact_hardening = false;
+  bool contact_hardening = true;
   TensionOrigin tension_origin = TensionOrigin::Plastic;
+  // Contacts between concrete DEs transfer a moment too (SPEC 3.3's spring and
+  // limit with the contact's force); SPEC 3.4: none.
+  bool contact_moment = false;
 };
 
 struct SteelParams {               // [steel]
@@ -65,7 +68,7 @@ struct MissileParams {             // [missile]
   // The missile's contacts with concrete DEs follow the concrete's compression
   // envelope (the paper's missile is steel DEs with the local law) instead of
   // staying elastic at K_n = E R (SPEC 3.7; docs/model-laws.md).
-  bool contact_hardening = false;
+  bool contact_hardening = true;
 };
 
 struct SlabParams {                // [slab]

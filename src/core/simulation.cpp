@@ -610,25 +610,33 @@ void Simulation::compute_interaction_forces() {
             const double normal_force = concrete_contact_force(c, h, closure);
             const double inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
             Vec3& shear = s.shear_force[k];
+            Vec3& moment = s.moment[k];
             shear = q.shear;
-            s.moment[k].setZero();
+            moment = q.moment;
+            const double kr = concrete.contact_moment ? c.rolling_stiffness : 0.0;
             const double normal_work = 0.5 * (s.normal_force[k] + normal_force) * (closure_prev - closure);
             const double stored_after = concrete_contact_stored_energy(c, h, closure);
             dissipated[1] += normal_work - (stored_after - stored_before);
             s.normal_force[k] = normal_force;
-            if (normal_force == 0.0) {  // apart from its plastic origin: the shear slips away
+            if (normal_force == 0.0) {  // apart from its plastic origin: the shear (and moment) slip away
               dissipated[0] += 0.5 * shear.squaredNorm() * inverse_ks;
+              if (kr > 0.0) dissipated[0] += 0.5 * moment.squaredNorm() / kr;
               shear.setZero();
+              moment.setZero();
               continue;
             }
             dissipated[0] += coulomb_shear(normal_force, shear, q.tangential_increment, c.shear_stiffness, tan_phi);
-            dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks;
+            if (concrete.contact_moment)
+              dissipated[0] += limited_spring_increment(moment, -kr * q.rotation_increment,
+                                                        c.moment_limit_ratio * std::abs(normal_force) * c.mean_radius, kr);
+            dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks +
+                             (kr > 0.0 ? 0.5 * moment.squaredNorm() / kr : 0.0);
             force_on_first -= -normal_force * normal + shear;
-            torque_on_first -= lever_i * normal.cross(shear);
+            torque_on_first -= lever_i * normal.cross(shear) + moment;
             if (j < end) {
               const double lever_j = 0.5 * (distance - ri + rj);
               block_force[j - begin] += -normal_force * normal + shear;
-              block_torque[j - begin] += -(lever_j * normal.cross(shear));
+              block_torque[j - begin] += moment - lever_j * normal.cross(shear);
             }
             continue;
           }

@@ -332,6 +332,7 @@ const std::vector<Rule<Params>>& param_rules() {
                      at_least(1.0)));
     r.push_back(boolean("concrete.shear_breaks_link", field(&P::concrete, &Con::shear_breaks_link)));
     r.push_back(boolean("concrete.contact_hardening", field(&P::concrete, &Con::contact_hardening)));
+    r.push_back(boolean("concrete.contact_moment", field(&P::concrete, &Con::contact_moment)));
     r.push_back(choice("concrete.tension_origin", field(&P::concrete, &Con::tension_origin),
                        {{"plastic", TensionOrigin::Plastic}, {"initial", TensionOrigin::Initial}}));
 

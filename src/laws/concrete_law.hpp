@@ -60,7 +60,7 @@ struct ConcreteMaterial {
   double sigma_c1_pa, eps_c2, inverse_zeta1, inverse_zeta2, unload_ratio;
   double tension_ratio, rupture_factor, inverse_softening;  // rupture_factor = 1 + zeta
   double cohesion_pa, tan_friction, moment_limit;
-  bool brittle, shear_breaks_link, contact_hardening, tension_from_initial;
+  bool brittle, shear_breaks_link, contact_hardening, tension_from_initial, contact_moment;
 };
 
 // tan_friction = tan(phi) is passed in so that an engine can compute it once
@@ -85,6 +85,7 @@ inline ConcreteMaterial concrete_material(const ConcreteParams& p, double tan_fr
   m.shear_breaks_link = p.shear_breaks_link;
   m.contact_hardening = p.contact_hardening;
   m.tension_from_initial = p.tension_origin == TensionOrigin::Initial;
+  m.contact_moment = p.contact_moment;
   return m;
 }
 

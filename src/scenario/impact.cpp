@@ -1,4 +1,4 @@
-// The missile impact on the reinforced slab (SPEC 5, 6; issue 5): the slab
+// The missile impact on the reinforced slab (SPEC 5, 6): the slab
 // builder's concrete and rebar, the lateral borders fixed, the rigid missile
 // starting against the front face (top, z = H) and moving along -z.
 #include <Eigen/Geometry>
@@ -256,14 +256,20 @@ class ImpactRun : public PreparedRun {
     const double band = sim_.params.packing.r_max_m;
     std::ofstream links(dir / ("links_" + tag + ".csv"));
     links << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << " band_m=" << band << "\n";
-    links << "x_m,z_m,state,ever_hardened,normal_force_n,steel\n";
+    // The links (intact or broken) and the contacts that have compacted; reached_hardening
+    // marks those of the paper's hardening count (docs/model.md).
+    links << "x_m,z_m,state,ever_hardened,reached_hardening,normal_force_n,steel\n";
     for (std::size_t k = 0; k < s.size(); ++k) {
       const LinkHistory& hist = s.history[k];
-      if (!(hist.flags & (kWasCohesive | kWasSteel))) continue;
+      const bool contact = hist.kind == InteractionKind::Contact;
+      if (!(hist.flags & (kWasCohesive | kWasSteel)) && !(contact && hist.max_closure > 0.0)) continue;
       const Vec3 mid = 0.5 * (P.position[s.first[k]] + P.position[s.second[k]]);
       if (std::fabs(mid.y() - y_mid) > band) continue;
-      links << fmt::format("{:.6g},{:.6g},{},{},{:.6g},{}\n", mid.x(), mid.z(), link_state_name(reported_state(hist)),
-                           (hist.flags & kEverHardened) ? 1 : 0, s.normal_force[k], (hist.flags & kWasSteel) ? 1 : 0);
+      const bool reached = contact ? hist.max_closure > 0.0 && s.normal_force[k] < 0.0
+                                   : hist.kind == InteractionKind::ConcreteLink && (hist.flags & kEverHardened);
+      links << fmt::format("{:.6g},{:.6g},{},{},{},{:.6g},{}\n", mid.x(), mid.z(), link_state_name(reported_state(hist)),
+                           (hist.flags & kEverHardened) ? 1 : 0, reached ? 1 : 0, s.normal_force[k],
+                           (hist.flags & kWasSteel) ? 1 : 0);
     }
   }
 

@@ -1,4 +1,4 @@
-# A small impact (issue 5): a coarse reinforced slab, the missile starting 2 mm
+# A small impact: a coarse reinforced slab, the missile starting 2 mm
 # above it, 0.4 ms. tests/data/check_impact.py checks the physics (free flight
 # before contact, impulse = momentum lost, deceleration, links breaking) and
 # reads back every output file.
