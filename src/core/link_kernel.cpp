@@ -36,6 +36,7 @@ namespace {
 // contact (frictional_contact, laws/contact_law.hpp), with K_n = E R_avg as
 // contact_kn computes it; its moment stays as stored. Run only for the batches
 // that hold one.
+template <bool kContactMoment>
 [[gnu::always_inline]] inline void contact_lanes(const LinkKernelContext& c, LinkBatch& b) {
   const ConcreteMaterial& m = c.concrete;
 #pragma omp simd
@@ -75,41 +76,43 @@ namespace {
     // The moment (concrete.contact_moment): SPEC 3.3's spring and limit with the
     // contact's force, limited_spring_increment's arithmetic; otherwise it stays as
     // stored (zero).
-    const double mean_radius = 0.5 * (ri + rj);
-    const double kr = m.contact_moment ? m.rolling_stiffness * contact_ks * mean_radius * mean_radius : 0.0;
-    const double limit = m.moment_limit * std::abs(contact_force) * mean_radius;
-    const double limit2 = limit * limit;
-    const double m0 = b.moment[0][l], m1 = b.moment[1][l], m2 = b.moment[2][l];
-    const double before2 = m0 * m0 + m1 * m1 + m2 * m2;
-    const bool over_before = before2 > limit2;
-    const bool rolling_stiff = kr > 0.0;
-    const double roll_before = over_before & rolling_stiff ? 0.5 * (before2 - limit2) / (rolling_stiff ? kr : 1.0) : 0.0;
-    const double scale_before = over_before ? limit / std::sqrt(over_before ? before2 : 1.0) : 1.0;
-    double mt0 = over_before ? m0 * scale_before : m0;
-    double mt1 = over_before ? m1 * scale_before : m1;
-    double mt2 = over_before ? m2 * scale_before : m2;
-    mt0 += -kr * b.rotation_increment[0][l];
-    mt1 += -kr * b.rotation_increment[1][l];
-    mt2 += -kr * b.rotation_increment[2][l];
-    const double after2 = mt0 * mt0 + mt1 * mt1 + mt2 * mt2;
-    const double magnitude = std::sqrt(after2);
-    const bool over_after = (after2 > limit2) & (magnitude > limit);
-    const double roll_after = over_after & rolling_stiff ? limit * (magnitude - limit) / (rolling_stiff ? kr : 1.0) : 0.0;
-    const double scale_after = over_after ? limit / (over_after ? magnitude : 1.0) : 1.0;
-    mt0 = over_after ? mt0 * scale_after : mt0;
-    mt1 = over_after ? mt1 * scale_after : mt1;
-    mt2 = over_after ? mt2 * scale_after : mt2;
-    const double q0 = m.contact_moment ? mt0 : b.moment_before[0][l];
-    const double q1 = m.contact_moment ? mt1 : b.moment_before[1][l];
-    const double q2 = m.contact_moment ? mt2 : b.moment_before[2][l];
-    const double rolling_dissipated = m.contact_moment ? roll_before + roll_after : 0.0;
-    const double rolling_stored =
-        rolling_stiff ? 0.5 * (mt0 * mt0 + mt1 * mt1 + mt2 * mt2) / (rolling_stiff ? kr : 1.0) : 0.0;
+    double q0 = b.moment_before[0][l], q1 = b.moment_before[1][l], q2 = b.moment_before[2][l];
+    double rolling_dissipated = 0.0, rolling_stored = 0.0, kr = 0.0;
+    if constexpr (kContactMoment) {
+      const double mean_radius = 0.5 * (ri + rj);
+      kr = m.rolling_stiffness * contact_ks * mean_radius * mean_radius;
+      const double limit = m.moment_limit * std::abs(contact_force) * mean_radius;
+      const double limit2 = limit * limit;
+      const double m0 = b.moment[0][l], m1 = b.moment[1][l], m2 = b.moment[2][l];
+      const double before2 = m0 * m0 + m1 * m1 + m2 * m2;
+      const bool over_before = before2 > limit2;
+      const bool rolling_stiff = kr > 0.0;
+      const double roll_before =
+          over_before & rolling_stiff ? 0.5 * (before2 - limit2) / (rolling_stiff ? kr : 1.0) : 0.0;
+      const double scale_before = over_before ? limit / std::sqrt(over_before ? before2 : 1.0) : 1.0;
+      double mt0 = over_before ? m0 * scale_before : m0;
+      double mt1 = over_before ? m1 * scale_before : m1;
+      double mt2 = over_before ? m2 * scale_before : m2;
+      mt0 += -kr * b.rotation_increment[0][l];
+      mt1 += -kr * b.rotation_increment[1][l];
+      mt2 += -kr * b.rotation_increment[2][l];
+      const double after2 = mt0 * mt0 + mt1 * mt1 + mt2 * mt2;
+      const double magnitude = std::sqrt(after2);
+      const bool over_after = (after2 > limit2) & (magnitude > limit);
+      const double roll_after =
+          over_after & rolling_stiff ? limit * (magnitude - limit) / (rolling_stiff ? kr : 1.0) : 0.0;
+      const double scale_after = over_after ? limit / (over_after ? magnitude : 1.0) : 1.0;
+      q0 = over_after ? mt0 * scale_after : mt0;
+      q1 = over_after ? mt1 * scale_after : mt1;
+      q2 = over_after ? mt2 * scale_after : mt2;
+      rolling_dissipated = roll_before + roll_after;
+      rolling_stored = rolling_stiff ? 0.5 * (q0 * q0 + q1 * q1 + q2 * q2) / (rolling_stiff ? kr : 1.0) : 0.0;
+    }
     const double contact_dissipated = 0.0 + release + slide + rolling_dissipated;
     const double contact_stored =
         0.5 * contact_kn * overlap * overlap +
         (contact_stiff ? 0.5 * (sc0 * sc0 + sc1 * sc1 + sc2 * sc2) / (contact_stiff ? contact_ks : 1.0) : 0.0) +
-        (m.contact_moment ? rolling_stored : 0.0);
+        rolling_stored;
     // Apart: the stored (unturned) shear slips away, 1/2 |F_s|^2 / K_s.
     const double stored_shear2 = b.shear_before[0][l] * b.shear_before[0][l] +
                                  b.shear_before[1][l] * b.shear_before[1][l] +
@@ -118,7 +121,7 @@ namespace {
     const double stored_moment2 = b.moment_before[0][l] * b.moment_before[0][l] +
                                   b.moment_before[1][l] * b.moment_before[1][l] +
                                   b.moment_before[2][l] * b.moment_before[2][l];
-    const bool rolled = m.contact_moment & (stored_moment2 > 0.0) & rolling_stiff;
+    const bool rolled = kContactMoment & (stored_moment2 > 0.0) & (kr > 0.0);
     const double apart_dissipated =
         (released ? 0.5 * stored_shear2 / (released ? m.ks_over_kn * contact_kn : 1.0) : 0.0) +
         (rolled ? 0.5 * stored_moment2 / (rolled ? kr : 1.0) : 0.0);
@@ -287,7 +290,10 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
     b.stored[l] = link_stored;
     set_forces(b, l, force, st0, st1, st2, mt0, mt1, mt2);
   }
-  if (b.has_contact) contact_lanes(c, b);
+  if (b.has_contact) {
+    if (m.contact_moment) contact_lanes<true>(c, b);
+    else contact_lanes<false>(c, b);
+  }
   if (!b.has_rebar) return;
 
   // Rebar links (SPEC 3.6) that have never yielded, from the kinematics above.
