@@ -7,7 +7,7 @@ Reads OUT/summary.json, OUT/series.csv and the last snapshot listed in
 OUT/vtk/particles.pvd, and writes PNGs into OUT/plots/:
   energy.png                          always
   link_states.png                     when series.csv has the link fractions
-  stress_strain.png, lateral_strain.png            uniaxial
+  stress_strain.png, lateral_strain.png            uniaxial, tension (signs of the loading)
   mean_stress_volumetric_strain.png                hydrostatic
   penetration.png, missile_velocity.png, missile_force.png   impact
   link_fractions.png                  impact, with the link fractions
@@ -219,7 +219,8 @@ def plot_link_states(series, summary, name, path):
 
 def plot_stress_strain(series, summary, name, path):
     strain, stress = need(series, "axial_strain", "axial_stress_pa")
-    fig, ax = new_figure(f"{name}: uniaxial compression")
+    loading = "tension" if summary.get("type") == "tension" else "compression"
+    fig, ax = new_figure(f"{name}: uniaxial {loading}")
     gauge = series.get("gauge_strain")
     ax.plot(strain * 100, stress * 1e-6, color="tab:blue", lw=1.6,
             label="axial stress, strain from the platens" if gauge is not None else "axial stress")
@@ -864,7 +865,7 @@ def make_plots(out):
     attempt(lambda p: plot_energy(series, summary, name, p), plots_dir, "energy.png", made)
     if any(c in series for c, *_ in LINK_COLUMNS):
         attempt(lambda p: plot_link_states(series, summary, name, p), plots_dir, "link_states.png", made)
-    if kind == "uniaxial":
+    if kind in ("uniaxial", "tension"):
         attempt(lambda p: plot_stress_strain(series, summary, name, p), plots_dir, "stress_strain.png", made)
         attempt(lambda p: plot_lateral_strain(series, summary, name, p), plots_dir, "lateral_strain.png", made)
     elif kind == "hydrostatic":

@@ -295,7 +295,7 @@ const std::vector<Rule<Params>>& param_rules() {
 
     r.push_back(choice("simulation.type", field(&P::simulation, &Sim::type),
                        {{"free", "free"}, {"impact", "impact"}, {"uniaxial", "uniaxial"},
-                        {"hydrostatic", "hydrostatic"}, {"sweep", "sweep"}}));
+                        {"hydrostatic", "hydrostatic"}, {"tension", "tension"}, {"sweep", "sweep"}}));
     r.push_back(text("simulation.name", field(&P::simulation, &Sim::name), Emptiness::Refused,
                      "non-empty (default: the scenario file's stem)"));
     r.push_back(real("simulation.duration_s", field(&P::simulation, &Sim::duration_s), non_negative()));

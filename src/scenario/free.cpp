@@ -79,9 +79,10 @@ std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario) {
   if (type == "free") return prepare_free(scenario);
   if (type == "uniaxial") return prepare_uniaxial(scenario);
   if (type == "hydrostatic") return prepare_hydrostatic(scenario);
+  if (type == "tension") return prepare_tension(scenario);
   if (type == "impact") return prepare_impact(scenario);
   throw InputError(scenario.file, 0,
-                   "simulation.type \"" + type + "\" is not available yet; available: \"free\", \"impact\", \"uniaxial\", \"hydrostatic\"");
+                   "simulation.type \"" + type + "\" is not available yet; available: \"free\", \"impact\", \"uniaxial\", \"hydrostatic\", \"tension\"");
 }
 
 }  // namespace demcrete

@@ -27,6 +27,9 @@ std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario);
 // simulation.type = "uniaxial" / "hydrostatic": the calibration tests (SPEC 5).
 std::unique_ptr<PreparedRun> prepare_uniaxial(const Scenario& scenario);
 std::unique_ptr<PreparedRun> prepare_hydrostatic(const Scenario& scenario);
+// simulation.type = "tension": direct tension of the uniaxial cylinder through its
+// clamped end layers (the tensile strength of the local law's concrete).
+std::unique_ptr<PreparedRun> prepare_tension(const Scenario& scenario);
 
 // simulation.type = "impact": the missile on the reinforced slab (SPEC 5, 6).
 std::unique_ptr<PreparedRun> prepare_impact(const Scenario& scenario);

@@ -1,4 +1,4 @@
-// Laboratory tests (SPEC 4, 5; issue 4): uniaxial compression of a cylinder
+// Laboratory tests (SPEC 4, 5): uniaxial compression of a cylinder
 // between rigid platens at constant strain rate, and hydrostatic compression of a
 // cube to 650 MPa mean stress and back.
 #include <algorithm>
@@ -9,6 +9,7 @@
 
 #include "build/packing.hpp"
 #include "build/spatial_order.hpp"
+#include "core/error.hpp"
 #include "scenario/scenarios.hpp"
 
 namespace demcrete {
@@ -86,9 +87,17 @@ double secant_at_fraction(const std::vector<double>& strain, const std::vector<d
   return 0.0;
 }
 
+// Uniaxial loading of a cylinder: compression between platens (SPEC 5), or direct
+// tension through the clamped end layers. Strains and stresses are reported in the
+// sense of the loading (compression: shortening, compressive stress, lateral
+// expansion positive; tension: elongation, tensile stress, lateral contraction
+// positive), so that the peak, the secant modulus and Poisson's ratio are found
+// the same way for both.
 class UniaxialRun : public PreparedRun {
  public:
-  explicit UniaxialRun(const Scenario& scenario) {
+  UniaxialRun(const Scenario& scenario, bool tension) : tension_(tension), sign_(tension ? -1.0 : 1.0) {
+    if (tension && scenario.params.specimen.ends != SpecimenEnds::Clamped)
+      throw InputError(scenario.file, 0, "simulation.type \"tension\" pulls the specimen by its clamped end layers: specimen.ends must be \"clamped\"");
     sim_.params = scenario.params;
     sim_.params.simulation.cohesive = true;
     const SpecimenParams& sp = sim_.params.specimen;
@@ -101,7 +110,7 @@ class UniaxialRun : public PreparedRun {
     }
     height0_ = z_high - z_low;
     area_ = 0.25 * kPi * sp.diameter_m * sp.diameter_m;
-    const double platen_speed = sp.strain_rate_s * height0_;
+    const double platen_speed = sign_ * sp.strain_rate_s * height0_;
     if (sp.ends == SpecimenEnds::Walls) {
       sim_.walls.push_back(platen(z_low, Vec3::UnitZ(), Vec3::Zero(), sp.platen_friction_deg));
       sim_.walls.push_back(platen(z_high, -Vec3::UnitZ(), Vec3(0, 0, -platen_speed), sp.platen_friction_deg));
@@ -146,9 +155,9 @@ class UniaxialRun : public PreparedRun {
   }
 
   bool clamped() const { return sim_.params.specimen.ends == SpecimenEnds::Clamped; }
-  // Platen displacement over the initial height (positive in compression).
+  // Platen displacement over the initial height (positive in the loading's sense).
   double axial_strain() const {
-    if (clamped()) return (clamp_length0_ - (mean_z(clamped_[1]) - mean_z(clamped_[0]))) / height0_;
+    if (clamped()) return sign_ * (clamp_length0_ - (mean_z(clamped_[1]) - mean_z(clamped_[0]))) / height0_;
     return (height0_ - (sim_.walls[1].point.z() - sim_.walls[0].point.z())) / height0_;
   }
   // Axial force the specimen exerts on a platen (> 0 in compression): on a wall,
@@ -165,16 +174,18 @@ class UniaxialRun : public PreparedRun {
     for (Index k : set) sum += sim_.particles.position[k].z();
     return set.empty() ? 0.0 : sum / static_cast<double>(set.size());
   }
-  // Shortening of the middle half over its initial length (positive in compression).
-  double gauge_strain() const { return (gauge_length0_ - (mean_z(gauge_[1]) - mean_z(gauge_[0]))) / gauge_length0_; }
-  double axial_stress() const { return 0.5 * (platen_force(1) + platen_force(0)) / area_; }
+  // Shortening (tension: elongation) of the middle half over its initial length.
+  double gauge_strain() const {
+    return sign_ * (gauge_length0_ - (mean_z(gauge_[1]) - mean_z(gauge_[0]))) / gauge_length0_;
+  }
+  double axial_stress() const { return sign_ * 0.5 * (platen_force(1) + platen_force(0)) / area_; }
   double lateral_strain() const {
     double sum = 0.0;
     for (std::size_t k = 0; k < surface_.size(); ++k) {
       const Vec3& x = sim_.particles.position[surface_[k]];
       sum += (std::hypot(x.x(), x.y()) - surface_rho0_[k]) / surface_rho0_[k];
     }
-    return surface_.empty() ? 0.0 : sum / surface_.size();
+    return surface_.empty() ? 0.0 : sign_ * sum / surface_.size();
   }
 
   nlohmann::json run(const RunSettings& settings) override {
@@ -216,7 +227,7 @@ class UniaxialRun : public PreparedRun {
     };
     const LoopResult loop = run_loop(sim_, control, settings);
     write_final_csv((std::filesystem::path(settings.out_dir) / "final.csv").string(), sim_);
-    nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, "uniaxial");
+    nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, tension_ ? "tension" : "uniaxial");
     // Quasi-static check on the loading branch, from half the peak stress to the
     // peak (the start-up wave of the platen has passed): kinetic / elastic energy.
     for (std::size_t k = 0; k < stress_.size() && strain_[k] <= strain_at_peak_; ++k)
@@ -234,6 +245,7 @@ class UniaxialRun : public PreparedRun {
         break;
       }
     j["peak_stress_pa"] = peak_;
+    if (tension_) j["tensile_strength_pa"] = peak_;
     j["young_modulus_pa"] = young_gauge;
     j["young_modulus_platens_pa"] = young;
     j["gauge_length_m"] = gauge_length0_;
@@ -248,13 +260,15 @@ class UniaxialRun : public PreparedRun {
     j["packing"] = packing_report(packing_, sim_.params.packing);
     if (!settings.quiet) {
       std::fputs(performance_report(sim_, loop).c_str(), stdout);
-      std::printf("uniaxial: f_c %.2f MPa at strain %.3f %%, E %.2f GPa (middle half; %.2f GPa from the platens), nu %.3f, max kinetic/elastic %.3g\n",
-                  peak_ / 1e6, 100 * strain_at_peak_, young_gauge / 1e9, young / 1e9, j["poisson_ratio"].get<double>(), kinetic_ratio_);
+      std::printf("%s %.2f MPa at strain %.4f %%, E %.2f GPa (middle half; %.2f GPa from the platens), nu %.3f, max kinetic/elastic %.3g\n",
+                  tension_ ? "tension: f_t" : "uniaxial: f_c", peak_ / 1e6, 100 * strain_at_peak_, young_gauge / 1e9, young / 1e9, j["poisson_ratio"].get<double>(), kinetic_ratio_);
     }
     return j;
   }
 
  private:
+  bool tension_ = false;
+  double sign_ = 1.0;  // +1 compression, -1 tension: the loading's sense
   Simulation sim_;
   Packing packing_;
   double height0_ = 0, area_ = 0;
@@ -385,7 +399,10 @@ class HydrostaticRun : public PreparedRun {
 
 }  // namespace
 
-std::unique_ptr<PreparedRun> prepare_uniaxial(const Scenario& scenario) { return std::make_unique<UniaxialRun>(scenario); }
+std::unique_ptr<PreparedRun> prepare_uniaxial(const Scenario& scenario) {
+  return std::make_unique<UniaxialRun>(scenario, false);
+}
+std::unique_ptr<PreparedRun> prepare_tension(const Scenario& scenario) { return std::make_unique<UniaxialRun>(scenario, true); }
 std::unique_ptr<PreparedRun> prepare_hydrostatic(const Scenario& scenario) {
   return std::make_unique<HydrostaticRun>(scenario);
 }

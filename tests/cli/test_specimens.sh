@@ -1,21 +1,27 @@
-# Fast versions of the calibration tests (issue 4) with the calibrated defaults: the
+# Fast versions of the calibration tests with the calibrated defaults: the
 # calibration cylinder loaded 4 times faster, whose peak and modulus land in a band
 # around the calibrated values of docs/calibration.md (f_c 39.6 MPa, E 33.5 GPa on
-# the middle half, nu 0.195); and a coarse hydrostatic cube whose curve passes its
-# three stages in order.
+# the middle half, nu 0.195); the same cylinder (the same cached packing) pulled in
+# direct tension, whose elastic modulus and Poisson's ratio must be those of the
+# compression (the links are linear and symmetric below their limits, K_n both ways)
+# and whose peak must come first (f_t < f_c); and a coarse hydrostatic cube whose
+# curve passes its three stages in order.
 source "$(dirname "$0")/common.sh"
 export DEMCRETE_CACHE="$WORK/cache"
 "$DEMCRETE" run "$SRC/examples/uniaxial.toml" --out "$WORK/uni" --quiet --set simulation.vtk_every=-1 \
   --set specimen.strain_rate_s=2 --set simulation.dt_safety=0.5 --set specimen.stop_stress_ratio=0.8
 "$DEMCRETE" run "$SRC/examples/hydrostatic.toml" --out "$WORK/hyd" --quiet --set simulation.vtk_every=-1 \
   --set packing.r_min_m=0.00265 --set packing.r_max_m=0.0106 --set specimen.strain_rate_s=20 --set simulation.dt_safety=0.4
+"$DEMCRETE" run "$SRC/examples/tension.toml" --out "$WORK/ten" --quiet --set simulation.vtk_every=-1 \
+  --set specimen.diameter_m=0.16 --set specimen.height_m=0.32 --set packing.r_min_m=0.00265 --set packing.r_max_m=0.0106 \
+  --set specimen.strain_rate_s=0.2 --set simulation.dt_safety=0.5 --set specimen.stop_stress_ratio=0.8
 # The packing was cached: a second run reads it back.
 "$DEMCRETE" run "$SRC/examples/uniaxial.toml" --out "$WORK/uni2" --set simulation.vtk_every=-1 \
   --set simulation.steps=10 > "$WORK/uni2.txt"
 grep -q "read from the cache" "$WORK/uni2.txt" || fail "the packing cache was not reused"
-python3 - "$WORK/uni/summary.json" "$WORK/hyd/summary.json" <<'PY'
+python3 - "$WORK/uni/summary.json" "$WORK/hyd/summary.json" "$WORK/ten/summary.json" <<'PY'
 import json, sys
-uni, hyd = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+uni, hyd, ten = (json.load(open(p)) for p in sys.argv[1:4])
 failures = []
 def check(ok, what):
     if not ok: failures.append(what)
@@ -30,6 +36,13 @@ check(0.45 * uni["specimen"]["height_m"] < uni["gauge_length_m"] < 0.55 * uni["s
 share = uni["specimen"]["clamped_des"] / uni["packing"]["n_des"]
 check(uni["specimen"]["ends"] == "clamped" and 0.09 < share < 0.17, f"clamped share {share:.3f}")
 check(abs(uni["energy_balance_error_max_abs"]) < 0.02, f"uniaxial energy balance {uni['energy_balance_error_max_abs']:.3g}")
+check(ten["type"] == "tension" and "past the peak" in ten.get("stop_reason", ""), f"tension ran past its peak: {ten.get('stop_reason')}")
+check(ten["packing"]["n_des"] == uni["packing"]["n_des"], "tension and compression on the same packing")
+check(abs(ten["young_modulus_pa"] / uni["young_modulus_pa"] - 1) < 0.05,
+      f"E in tension {ten['young_modulus_pa']/1e9:.2f} GPa = in compression {uni['young_modulus_pa']/1e9:.2f} GPa within 5 %")
+check(abs(ten["poisson_ratio"] - uni["poisson_ratio"]) < 0.02, f"nu in tension {ten['poisson_ratio']:.3f} = in compression {uni['poisson_ratio']:.3f}")
+check(0 < ten["tensile_strength_pa"] < 0.5 * uni["peak_stress_pa"], f"f_t {ten['tensile_strength_pa']/1e6:.2f} MPa below half of f_c")
+check(ten["strain_at_peak"] < uni["strain_at_peak"], "the tension peak comes at a smaller strain")
 k = hyd["tangent_bulk_modulus_by_tenth_pa"]
 soft = min(range(len(k)), key=lambda i: k[i])
 check(0 < soft < len(k) - 1, f"the softest stage is in the middle: tangent moduli {k}")
