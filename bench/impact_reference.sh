@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Wall time, particle-steps/s and phase table of the reference impact (issue 6):
+# Wall time, particle-steps/s and phase table of the reference impact:
 # examples/impact-reference.toml (or the scenario given) with the thread count
 # given (default 2). The slab packing is cached, so build it once before timing.
 # usage: bench/impact_reference.sh [THREADS=2] [SCENARIO] [extra --set options...]

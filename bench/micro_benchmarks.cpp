@@ -1,4 +1,4 @@
-// Google Benchmark micro-benchmarks (issue 6): the time step of the bonded
+// Google Benchmark micro-benchmarks: the time step of the bonded
 // block (whose force loop is the link-force kernel, SPEC 3), and the neighbour
 // search (cell grid, SPEC 3.4). Figures, never pass/fail: bench/README.md.
 //   build/bench/demcrete_micro [--benchmark_filter=...]      (OMP_NUM_THREADS sets the threads)

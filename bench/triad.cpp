@@ -1,5 +1,5 @@
 // A STREAM-like triad, a[i] = b[i] + s c[i], to measure the memory bandwidth
-// this machine gives the step (issue 6: the step's bytes per DE against this
+// this machine gives the step (the step's bytes per DE against this
 // bound, docs/performance.md). Prints GB/s with STREAM's count (24 bytes per
 // element: two reads and one write; the write-allocate read is not counted).
 //   build/bench/demcrete_triad [MiB_per_array=256] [repetitions=10]   (OMP_NUM_THREADS sets the threads)

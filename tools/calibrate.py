@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Calibrates the open local parameters (issue 4, SPEC 5 targets) by running the
+"""Calibrates the open local parameters (SPEC 5 targets) by running the
 uniaxial and hydrostatic tests with demcrete and adjusting one parameter per target:
 
   Young's modulus E (30-35 GPa)     <- concrete.interaction_range (lambda: links per DE)
