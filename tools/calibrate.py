@@ -1,11 +1,17 @@
 #!/usr/bin/python3
 """Calibrates the open local parameters (SPEC 5 targets) by running the
-uniaxial and hydrostatic tests with demcrete and adjusting one parameter per target:
+uniaxial, tension and hydrostatic tests of the slab's own concrete
+(examples/uniaxial-slab.toml, tension.toml, hydrostatic-slab.toml) with demcrete and
+adjusting one parameter per target:
 
   Young's modulus E (30-35 GPa)     <- concrete.interaction_range (lambda: links per DE)
-  strength f_c (40 MPa)             <- concrete.sigma_c1_pa (sigma_c1, through the tensile limit)
-  Poisson's ratio (0.15-0.25)       <- concrete.ks_over_kn
+  tensile strength f_t (3.2-4.8 MPa) <- concrete.sigma_c1_pa (sigma_c1: the links' tensile limit)
+  strength f_c (40 MPa)             <- concrete.ks_over_kn (the links' shear stiffness)
   eps_v at 650 MPa (8-10 %)         <- concrete.eps_c2
+  Poisson's ratio (0.15-0.25)       is checked (K_s/K_n moves it too), not steered
+
+The default slopes are those measured on the slab's concrete and the cut cylinders
+(docs/calibration.md).
 
 Each update is a secant step in log-log space on the latest two runs (a default
 slope before that), parameters kept in their ranges. Writes, into --out:
@@ -22,14 +28,15 @@ DEMCRETE = os.environ.get("DEMCRETE", os.path.join(ROOT, "build", "app", "demcre
 # parameter, its range, the target quantity, the target value, default log slope d ln(q)/d ln(p)
 KNOBS = [
     ("concrete.interaction_range", (1.0, 2.5), "young_modulus_pa", 32.5e9, 1.6),
-    ("concrete.sigma_c1_pa", (10e6, 200e6), "peak_stress_pa", 40e6, 0.1),
-    ("concrete.ks_over_kn", (0.02, 1.0), "poisson_ratio", 0.20, -0.6),
+    ("concrete.sigma_c1_pa", (5e6, 200e6), "tensile_strength_pa", 4.0e6, 0.76),
+    ("concrete.ks_over_kn", (0.02, 1.0), "peak_stress_pa", 40e6, 0.39),
     ("concrete.eps_c2", (0.002, 0.2), "volumetric_strain_650", 0.09, 0.4),
 ]
+EXAMPLES = {"uniaxial": "uniaxial-slab", "tension": "tension", "hydrostatic": "hydrostatic-slab"}
 
 
 def run(kind, out, sets, threads):
-    example = os.path.join(ROOT, "examples", f"{kind}.toml")
+    example = os.path.join(ROOT, "examples", f"{EXAMPLES[kind]}.toml")
     args = [DEMCRETE, "run", example, "--out", out, "--quiet", "--threads", str(threads), "--set", "simulation.vtk_every=-1"]
     for k, v in sets.items():
         args += ["--set", f"{k}={v}"]
@@ -57,7 +64,8 @@ def miss(m):
     def outside(value, lo, hi):
         return max(0.0, lo - value, value - hi) / (0.5 * (lo + hi))
     return (outside(m["young_modulus_pa"], 30e9, 35e9) + outside(m["peak_stress_pa"], 38e6, 42e6) +
-            outside(m["poisson_ratio"], 0.15, 0.25) + outside(m["volumetric_strain_650"], 0.08, 0.10))
+            outside(m["poisson_ratio"], 0.15, 0.25) + outside(m["volumetric_strain_650"], 0.08, 0.10) +
+            outside(m["tensile_strength_pa"], 3.2e6, 4.8e6))
 
 
 def main():
@@ -83,19 +91,23 @@ def main():
             fixed[k] = v
     history = []
     lines = ["# Calibration runs", "", "| it | " + " | ".join(k for k, *_ in KNOBS) +
-             " | E (GPa) | f_c (MPa) | nu | eps_v at 650 MPa (%) |", "|" + "---|" * (len(KNOBS) + 5)]
+             " | E (GPa) | f_c (MPa) | nu | f_t (MPa) | eps_v at 650 MPa (%) |", "|" + "---|" * (len(KNOBS) + 6)]
     for it in range(a.iterations):
         uni = run("uniaxial", os.path.join(a.out, f"uniaxial-{it}"), {**fixed, **params}, a.threads)
+        ten = run("tension", os.path.join(a.out, f"tension-{it}"), {**fixed, **params}, a.threads)
         hyd = run("hydrostatic", os.path.join(a.out, f"hydrostatic-{it}"), {**fixed, **params}, a.threads)
         measured = dict(uni)
+        measured["tensile_strength_pa"] = ten["tensile_strength_pa"]
         measured["volumetric_strain_650"] = hyd["volumetric_strain_650"]
         history.append((dict(params), measured))
         lines.append(f"| {it} | " + " | ".join(f"{params[k]:.4g}" for k, *_ in KNOBS) +
                      f" | {uni['young_modulus_pa']/1e9:.1f} | {uni['peak_stress_pa']/1e6:.1f} | {uni['poisson_ratio']:.3f} |"
+                     f" {ten['tensile_strength_pa']/1e6:.2f} |"
                      f" {100*hyd['volumetric_strain_650']:.2f} |")
         print(lines[-1], flush=True)
         done = (30e9 <= uni["young_modulus_pa"] <= 35e9 and abs(uni["peak_stress_pa"] / 40e6 - 1) <= 0.05 and
-                0.15 <= uni["poisson_ratio"] <= 0.25 and 0.08 <= hyd["volumetric_strain_650"] <= 0.10)
+                0.15 <= uni["poisson_ratio"] <= 0.25 and 0.08 <= hyd["volumetric_strain_650"] <= 0.10 and
+                3.2e6 <= ten["tensile_strength_pa"] <= 4.8e6)
         if done:
             break
         new = dict(params)
@@ -118,9 +130,9 @@ def main():
         best_params, best = min(history, key=lambda h: miss(h[1]))
         for k, v in best_params.items():
             f.write(f"{k.split('.', 1)[1]} = {v:.6g}\n")
-    lines += ["", "Best: E = %.1f GPa, f_c = %.1f MPa, nu = %.3f, eps_v(650 MPa) = %.2f %%" %
+    lines += ["", "Best: E = %.1f GPa, f_c = %.1f MPa, nu = %.3f, f_t = %.2f MPa, eps_v(650 MPa) = %.2f %%" %
               (best["young_modulus_pa"] / 1e9, best["peak_stress_pa"] / 1e6, best["poisson_ratio"],
-               100 * best["volumetric_strain_650"])]
+               best["tensile_strength_pa"] / 1e6, 100 * best["volumetric_strain_650"])]
     open(os.path.join(a.out, "report.md"), "w").write("\n".join(lines) + "\n")
     print(lines[-1])
 

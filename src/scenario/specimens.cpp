@@ -1,6 +1,7 @@
 // Laboratory tests (SPEC 4, 5): uniaxial compression of a cylinder
-// between rigid platens at constant strain rate, and hydrostatic compression of a
-// cube to 650 MPa mean stress and back.
+// between rigid platens at constant strain rate, its direct tension through the
+// clamped end layers, and hydrostatic compression of a cube to 650 MPa mean stress
+// and back.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
