@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(demcrete VERSION 0.1.0 LANGUAGES CXX)
+project(demcrete VERSION 0.1.0 LANGUAGES C CXX)  # C: only for FindHDF5's probe
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -19,6 +19,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No fused multiply-add contraction: a*b + c is rounded twice on every

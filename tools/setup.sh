@@ -13,6 +13,8 @@ packages=(
   libbenchmark-dev            # micro-benchmarks (Google Benchmark)
   python3-vtk9                # tests read the VTK output with a real VTK reader
   python3-matplotlib python3-numpy  # PNG plots
+  libhdf5-dev                 # checkpoints (HDF5)
+  python3-h5py                # tests read the checkpoints with a real HDF5 reader
 )
 missing=()
 for p in "${packages[@]}"; do

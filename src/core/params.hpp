@@ -114,6 +114,8 @@ struct SimulationParams {          // [simulation]
   std::int64_t series_every = 0;   // steps between series rows (0: about 500 rows)
   std::int64_t vtk_every = 0;      // steps between VTK snapshots (0: about 20 snapshots; <0 none)
   double skin_m = 0.0;             // Verlet skin (0: the smallest radius; docs/model.md)
+  double checkpoint_every_s = 300.0;        // wall-clock seconds between checkpoints (0: none by time)
+  std::int64_t checkpoint_every_steps = 0;  // steps between checkpoints (0: none by steps)
 };
 
 struct ParticlesParams {           // [particles]

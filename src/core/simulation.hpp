@@ -99,6 +99,10 @@ class Simulation {
   std::vector<std::uint8_t> damping_region;
 
  private:
+  // Reads and writes the private state below (io/checkpoint.cpp): a checkpoint
+  // holds everything the next step reads.
+  friend struct CheckpointAccess;
+
   void rebuild_neighbours();
   void rebuild_body_contacts();
   bool needs_rebuild() const;

@@ -310,6 +310,8 @@ const std::vector<Rule<Params>>& param_rules() {
     r.push_back(integer("simulation.series_every", field(&P::simulation, &Sim::series_every), 0, kAny));
     r.push_back(integer("simulation.vtk_every", field(&P::simulation, &Sim::vtk_every), kAnyBelow, kAny));
     r.push_back(real("simulation.skin_m", field(&P::simulation, &Sim::skin_m), non_negative()));
+    r.push_back(real("simulation.checkpoint_every_s", field(&P::simulation, &Sim::checkpoint_every_s), non_negative()));
+    r.push_back(integer("simulation.checkpoint_every_steps", field(&P::simulation, &Sim::checkpoint_every_steps), 0, kAny));
 
     r.push_back(choice("concrete.law", field(&P::concrete, &Con::law),
                        {{"hardening", ConcreteLaw::Hardening}, {"brittle", ConcreteLaw::Brittle}}));
@@ -857,6 +859,11 @@ Scenario load_scenario_file(const std::string& path, const std::vector<std::stri
 Scenario load_scenario_text(const std::string& toml_text, const std::string& label,
                             const std::string& directory, const std::vector<std::string>& sets) {
   return load(toml_text, "<embedded:" + label + ">", directory, label, sets);
+}
+
+Scenario load_scenario_source(const std::string& toml_text, const std::string& file, const std::string& directory,
+                              const std::string& default_name, const std::vector<std::string>& sets) {
+  return load(toml_text, file, directory, default_name, sets);
 }
 
 void apply_set(Params& p, const std::string& assignment) { apply_assignment(p, assignment); }

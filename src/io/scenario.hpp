@@ -38,6 +38,11 @@ Scenario load_scenario_file(const std::string& path, const std::vector<std::stri
 Scenario load_scenario_text(const std::string& toml_text, const std::string& label,
                             const std::string& directory, const std::vector<std::string>& sets);
 
+// The same for a scenario's text as a checkpoint keeps it: errors name `file`,
+// simulation.name defaults to `default_name`, relative paths resolve against `directory`.
+Scenario load_scenario_source(const std::string& toml_text, const std::string& file, const std::string& directory,
+                              const std::string& default_name, const std::vector<std::string>& sets);
+
 // Applies one override "dotted.key=VALUE". VALUE is read as a TOML value
 // (1.5, 3, true, "text", [0, 0, -9.81]); string keys also take it bare
 // (simulation.type=impact). Walls are addressed as walls.N.key (N from 0;

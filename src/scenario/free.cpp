@@ -7,6 +7,7 @@
 
 #include "build/lattice.hpp"
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 #include "io/particles_csv.hpp"
 #include "scenario/scenarios.hpp"
 
@@ -14,7 +15,9 @@ namespace demcrete {
 
 void write_final_csv(const std::string& path, const Simulation& sim) {
   const ParticleStore& P = sim.particles;
-  write_particles_csv(path, P.position, P.radius, P.velocity, P.material, P.fixed);
+  write_file_atomically(path, [&](const std::string& temporary) {
+    write_particles_csv(temporary, P.position, P.radius, P.velocity, P.material, P.fixed);
+  });
 }
 
 namespace {

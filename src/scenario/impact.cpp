@@ -14,6 +14,7 @@
 #include "analysis/link_statistics.hpp"
 #include "build/slab.hpp"
 #include "core/error.hpp"
+#include "io/atomic_file.hpp"
 #include "scenario/scenarios.hpp"
 
 namespace demcrete {
@@ -198,6 +199,28 @@ class ImpactRun : public PreparedRun {
       }
       return false;
     };
+    // What observe and stop accumulate, for the checkpoints.
+    control.save_state = [&](std::map<std::string, std::vector<double>>& state) {
+      state["next_section"] = {static_cast<double>(next_section)};
+      state["rest_since_s"] = {rest_since_};
+      state["max_penetration"] = {max_penetration_, time_of_max_penetration_};
+      state["hardening_max"] = {hardening_max_, time_of_hardening_max_};
+      state["tension_max"] = {tension_max_, time_of_tension_max_};
+    };
+    control.restore_state = [&](const std::map<std::string, std::vector<double>>& state) {
+      auto values = [&](const std::string& name, std::size_t n) {
+        const auto it = state.find(name);
+        if (it == state.end() || it->second.size() != n)
+          throw CheckpointError(settings.restart_from, "damaged: no scenario_state " + name + " of " + std::to_string(n));
+        return it->second;
+      };
+      next_section = static_cast<std::size_t>(values("next_section", 1)[0]);
+      rest_since_ = values("rest_since_s", 1)[0];
+      const auto pen = values("max_penetration", 2), hard = values("hardening_max", 2), tens = values("tension_max", 2);
+      max_penetration_ = pen[0], time_of_max_penetration_ = pen[1];
+      hardening_max_ = hard[0], time_of_hardening_max_ = hard[1];
+      tension_max_ = tens[0], time_of_tension_max_ = tens[1];
+    };
     const LoopResult loop = run_loop(sim_, control, settings);
     track_fractions(sim_, link_statistics(sim_));
     write_section(out / "sections", -1.0);
@@ -243,41 +266,45 @@ class ImpactRun : public PreparedRun {
     const double y_mid = 0.5 * sim_.params.slab.size_m[1];
     const ParticleStore& P = sim_.particles;
     const std::vector<double> damage = damage_per_de(sim_);
-    std::ofstream des(dir / ("des_" + tag + ".csv"));
-    des << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << "\n";
-    des << "x_m,y_m,z_m,radius_m,material,damage,speed_m_s\n";
-    for (std::size_t k = 0; k < P.size(); ++k) {
-      if (std::fabs(P.position[k].y() - y_mid) > P.radius[k]) continue;
-      des << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", P.position[k].x(), P.position[k].y(),
-                         P.position[k].z(), P.radius[k], material_name(P.material[k]), damage[k],
-                         P.velocity[k].norm());
-    }
+    write_file_atomically((dir / ("des_" + tag + ".csv")).string(), [&](const std::string& temporary) {
+      std::ofstream des(temporary);
+      des << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << "\n";
+      des << "x_m,y_m,z_m,radius_m,material,damage,speed_m_s\n";
+      for (std::size_t k = 0; k < P.size(); ++k) {
+        if (std::fabs(P.position[k].y() - y_mid) > P.radius[k]) continue;
+        des << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", P.position[k].x(), P.position[k].y(),
+                           P.position[k].z(), P.radius[k], material_name(P.material[k]), damage[k],
+                           P.velocity[k].norm());
+      }
+    });
     const InteractionStore& s = sim_.interactions;
     const double band = sim_.params.packing.r_max_m;
-    std::ofstream links(dir / ("links_" + tag + ".csv"));
-    links << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << " band_m=" << band << "\n";
-    // The links (intact or broken) and the contacts that have compacted; reached_hardening
-    // marks those of the paper's hardening count (docs/model.md).
-    links << "x_m,z_m,state,ever_hardened,reached_hardening,normal_force_n,steel\n";
-    for (std::size_t k = 0; k < s.size(); ++k) {
-      const LinkHistory& hist = s.history[k];
-      const bool contact = hist.kind == InteractionKind::Contact;
-      if (!(hist.flags & (kWasCohesive | kWasSteel)) && !(contact && hist.max_closure > 0.0)) continue;
-      const Vec3 mid = 0.5 * (P.position[s.first[k]] + P.position[s.second[k]]);
-      if (std::fabs(mid.y() - y_mid) > band) continue;
-      const bool reached = contact ? hist.max_closure > 0.0 && s.normal_force[k] < 0.0
-                                   : hist.kind == InteractionKind::ConcreteLink && (hist.flags & kEverHardened);
-      links << fmt::format("{:.6g},{:.6g},{},{},{},{:.6g},{}\n", mid.x(), mid.z(), link_state_name(reported_state(hist)),
-                           (hist.flags & kEverHardened) ? 1 : 0, reached ? 1 : 0, s.normal_force[k],
-                           (hist.flags & kWasSteel) ? 1 : 0);
-    }
+    write_file_atomically((dir / ("links_" + tag + ".csv")).string(), [&](const std::string& temporary) {
+      std::ofstream links(temporary);
+      links << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << " band_m=" << band << "\n";
+      // The links (intact or broken) and the contacts that have compacted; reached_hardening
+      // marks those of the paper's hardening count (docs/model.md).
+      links << "x_m,z_m,state,ever_hardened,reached_hardening,normal_force_n,steel\n";
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        const LinkHistory& hist = s.history[k];
+        const bool contact = hist.kind == InteractionKind::Contact;
+        if (!(hist.flags & (kWasCohesive | kWasSteel)) && !(contact && hist.max_closure > 0.0)) continue;
+        const Vec3 mid = 0.5 * (P.position[s.first[k]] + P.position[s.second[k]]);
+        if (std::fabs(mid.y() - y_mid) > band) continue;
+        const bool reached = contact ? hist.max_closure > 0.0 && s.normal_force[k] < 0.0
+                                     : hist.kind == InteractionKind::ConcreteLink && (hist.flags & kEverHardened);
+        links << fmt::format("{:.6g},{:.6g},{},{},{},{:.6g},{}\n", mid.x(), mid.z(), link_state_name(reported_state(hist)),
+                             (hist.flags & kEverHardened) ? 1 : 0, reached ? 1 : 0, s.normal_force[k],
+                             (hist.flags & kWasSteel) ? 1 : 0);
+      }
+    });
   }
 
   void write_damage_csv(const std::string& path) const {
     const std::vector<double> damage = damage_per_de(sim_);
-    std::ofstream f(path);
-    f << "damage\n";
-    for (double d : damage) f << fmt::format("{:.6g}\n", d);
+    std::string text = "damage\n";
+    for (double d : damage) text += fmt::format("{:.6g}\n", d);
+    write_text_atomically(path, text);
   }
 
   void summarise(nlohmann::json& j) const {

@@ -12,7 +12,9 @@
 #include <stdexcept>
 
 #include "analysis/link_statistics.hpp"
+#include "io/atomic_file.hpp"
 #include "io/vtk.hpp"
+#include "scenario/interrupt.hpp"
 
 namespace demcrete {
 
@@ -110,18 +112,94 @@ std::string format_duration(double s) {
   return fmt::format("{:.1f} h", s / 3600);
 }
 
+// The progress shown while a run goes: a line redrawn on a terminal, or off one
+// (a pipe, a batch job) a record every 5 % of the steps or 30 s.
+class Progress {
+ public:
+  Progress(const RunSettings& settings, std::int64_t steps, std::int64_t first_step)
+      : settings_(settings), steps_(steps), first_step_(first_step), start_(omp_get_wtime()), last_(start_) {}
+  // A run continued from a checkpoint starts its records at the next multiple of 5 %.
+  void start_at(std::int64_t s) {
+    while (s >= next_percent_step()) percent_ += 5;
+  }
+
+  void after_step(const Simulation& sim, std::int64_t s) {
+    if (!settings_.progress && !settings_.progress_records) return;
+    const double now = omp_get_wtime();
+    const double rate = (sim.step_count - first_step_) / std::max(now - start_, 1e-9);
+    const std::string eta = format_duration((steps_ - s) / rate);
+    if (settings_.progress && now - last_ > 0.5) {
+      last_ = now;
+      std::fprintf(stderr, "\r  t = %.4e s  step %lld/%lld  %.3g DE-steps/s  ETA %s   ", sim.time,
+                   static_cast<long long>(s), static_cast<long long>(steps_),
+                   rate * static_cast<double>(sim.particles.size()), eta.c_str());
+      std::fflush(stderr);
+    } else if (settings_.progress_records && (s >= next_percent_step() || now - last_ >= 30.0) && s < steps_) {
+      last_ = now;
+      start_at(s);
+      std::fprintf(stderr, "progress: %.0f %%, step %lld/%lld, t = %.6g s, %s elapsed, ETA %s\n",
+                   100.0 * static_cast<double>(s) / static_cast<double>(steps_), static_cast<long long>(s),
+                   static_cast<long long>(steps_), sim.time, format_duration(now - start_).c_str(), eta.c_str());
+      std::fflush(stderr);
+    }
+  }
+  void finish() const {
+    if (settings_.progress) std::fprintf(stderr, "\r%100s\r", "");
+  }
+
+ private:
+  std::int64_t next_percent_step() const { return (steps_ * (percent_ + 5) + 99) / 100; }
+
+  const RunSettings& settings_;
+  std::int64_t steps_, first_step_;
+  double start_, last_;
+  std::int64_t percent_ = 0;  // the last multiple of 5 % reported
+};
+
+// Opens series.csv: new with its header, or, continuing from a checkpoint, cut
+// back to the rows the checkpoint had (a killed run may have written more).
+std::ofstream open_series(const std::filesystem::path& file, const LoopControl& control, const RunRecord* restart) {
+  namespace fs = std::filesystem;
+  if (restart) {
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    if (ec || size < static_cast<std::uintmax_t>(restart->series_bytes))
+      throw CheckpointError(file.string(), fmt::format("has fewer bytes than the checkpoint's {} rows ({} bytes); "
+                                                       "it is not this run's series", restart->series_rows,
+                                                       restart->series_bytes));
+    fs::resize_file(file, static_cast<std::uintmax_t>(restart->series_bytes));
+    std::ofstream series(file, std::ios::app);
+    if (!series) throw std::runtime_error("cannot write " + file.string());
+    return series;
+  }
+  std::ofstream series(file);
+  if (!series) throw std::runtime_error("cannot write " + file.string());
+  for (std::size_t c = 0; c < control.columns.size(); ++c) series << (c ? "," : "") << control.columns[c].header;
+  series << "\n";
+  return series;
+}
+
 }  // namespace
 
 LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettings& settings) {
   namespace fs = std::filesystem;
   LoopResult result;
   const fs::path out(settings.out_dir);
-  std::ofstream series(out / "series.csv");
-  if (!series) throw std::runtime_error("cannot write " + (out / "series.csv").string());
-  for (std::size_t c = 0; c < control.columns.size(); ++c) series << (c ? "," : "") << control.columns[c].header;
-  series << "\n";
-  std::vector<PvdEntry> particle_snapshots, link_snapshots, body_snapshots;
   const bool vtk = control.vtk_every > 0;
+  RunRecord record;
+  record.source = settings.source;
+  const bool restart = !settings.restart_from.empty();
+  if (restart) {
+    read_checkpoint(settings.restart_from, sim, record);
+    if (control.restore_state) control.restore_state(record.scenario_state);
+    result.max_abs_balance_error = record.max_abs_balance_error;
+    result.final_balance_error = record.final_balance_error;
+    remove_stale_temporaries(out.string());
+    if (vtk) remove_stale_temporaries((out / "vtk").string());
+  } else {
+    record.loop_first_step = sim.step_count;
+  }
+  std::ofstream series = open_series(out / "series.csv", control, restart ? &record : nullptr);
   if (vtk) fs::create_directories(out / "vtk");
 
   auto sample = [&]() {
@@ -133,36 +211,61 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
     }
     series << "\n";
     series.flush();  // a long run's series can be followed while it runs
+    ++record.series_rows;
     const double error = sim.energy_snapshot().balance_error();
     result.max_abs_balance_error = std::max(result.max_abs_balance_error, std::fabs(error));
     result.final_balance_error = error;
+  };
+  // Every file whole, then renamed: a run killed at any moment leaves each one valid.
+  auto atomically = [](const fs::path& file, auto&& write) {
+    write_file_atomically(file.string(), [&](const std::string& temporary) { write(temporary); });
   };
   auto snapshot = [&]() {
     ScopedPhase timer(sim.timers, Phase::Output);
     const std::string stem = fmt::format("{:08d}", sim.step_count);
     std::vector<VtkField> extra;
     if (control.particle_fields) extra = control.particle_fields(sim);
-    write_particles_vtu((out / "vtk" / ("particles_" + stem + ".vtu")).string(), sim, extra);
-    write_links_vtu((out / "vtk" / ("links_" + stem + ".vtu")).string(), sim);
-    particle_snapshots.push_back({sim.time, "particles_" + stem + ".vtu", 0});
-    link_snapshots.push_back({sim.time, "links_" + stem + ".vtu", 0});
-    write_pvd((out / "vtk" / "particles.pvd").string(), particle_snapshots);
-    write_pvd((out / "vtk" / "links.pvd").string(), link_snapshots);
+    const fs::path dir = out / "vtk";
+    atomically(dir / ("particles_" + stem + ".vtu"), [&](const std::string& f) { write_particles_vtu(f, sim, extra); });
+    atomically(dir / ("links_" + stem + ".vtu"), [&](const std::string& f) { write_links_vtu(f, sim); });
+    record.particle_snapshots.push_back({sim.time, "particles_" + stem + ".vtu", 0});
+    record.link_snapshots.push_back({sim.time, "links_" + stem + ".vtu", 0});
+    atomically(dir / "particles.pvd", [&](const std::string& f) { write_pvd(f, record.particle_snapshots); });
+    atomically(dir / "links.pvd", [&](const std::string& f) { write_pvd(f, record.link_snapshots); });
     // Rigid bodies (the missile): one surface per body, parts of one .pvd.
     for (std::size_t b = 0; b < sim.bodies.size(); ++b) {
       const std::string file = fmt::format("body{}_{}.vtu", b, stem);
-      write_body_vtu((out / "vtk" / file).string(), sim.bodies[b]);
-      body_snapshots.push_back({sim.time, file, static_cast<int>(b)});
+      atomically(dir / file, [&](const std::string& f) { write_body_vtu(f, sim.bodies[b]); });
+      record.body_snapshots.push_back({sim.time, file, static_cast<int>(b)});
     }
-    if (!sim.bodies.empty()) write_pvd((out / "vtk" / "bodies.pvd").string(), body_snapshots);
+    if (!sim.bodies.empty())
+      atomically(dir / "bodies.pvd", [&](const std::string& f) { write_pvd(f, record.body_snapshots); });
+  };
+  const double start = omp_get_wtime();
+  double last_checkpoint = start;
+  auto checkpoint = [&]() {
+    ScopedPhase timer(sim.timers, Phase::Output);
+    series.flush();
+    record.series_bytes = static_cast<std::int64_t>(fs::file_size(out / "series.csv"));
+    record.max_abs_balance_error = result.max_abs_balance_error;
+    record.final_balance_error = result.final_balance_error;
+    record.scenario_state.clear();
+    if (control.save_state) control.save_state(record.scenario_state);
+    result.checkpoint = (out / checkpoint_name(record.checkpoints_written)).string();
+    ++record.checkpoints_written;
+    write_checkpoint(result.checkpoint, sim, record);
+    last_checkpoint = omp_get_wtime();
   };
 
-  const double start = omp_get_wtime();
-  double last_progress = start;
-  sample();
-  if (vtk) snapshot();
+  if (!restart) {
+    sample();
+    if (vtk) snapshot();
+  }
+  const SimulationParams& sp = sim.params.simulation;
   const std::int64_t first_step = sim.step_count;
-  for (std::int64_t s = 1; s <= control.steps; ++s) {
+  Progress progress(settings, control.steps, first_step);
+  progress.start_at(sim.step_count - record.loop_first_step);
+  for (std::int64_t s = sim.step_count - record.loop_first_step + 1; s <= control.steps; ++s) {
     sim.step();
     const bool last = s == control.steps;
     bool stop = false;
@@ -170,20 +273,23 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
     if (control.stop) stop = control.stop(sim, result.stop_reason);
     if (s % control.series_every == 0 || last || stop) sample();
     if (vtk && (s % control.vtk_every == 0 || last || stop)) snapshot();
-    const double now = omp_get_wtime();
-    if (settings.progress && now - last_progress > 0.5) {
-      last_progress = now;
-      const double rate = (sim.step_count - first_step) / (now - start);
-      std::fprintf(stderr, "\r  t = %.4e s  step %lld/%lld  %.3g DE-steps/s  ETA %s   ", sim.time,
-                   static_cast<long long>(s), static_cast<long long>(control.steps),
-                   rate * static_cast<double>(sim.particles.size()),
-                   format_duration((control.steps - s) / rate).c_str());
-      std::fflush(stderr);
+    const int signal = interrupt_signal();
+    if (!last && !stop &&
+        (signal != 0 || (sp.checkpoint_every_steps > 0 && s % sp.checkpoint_every_steps == 0) ||
+         (sp.checkpoint_every_s > 0.0 && omp_get_wtime() - last_checkpoint >= sp.checkpoint_every_s)))
+      checkpoint();
+    if (signal != 0 && !last && !stop) {
+      result.interrupted_by = signal;
+      result.stop_reason = fmt::format("interrupted by {} after step {}", signal_name(signal), sim.step_count);
+      break;
     }
+    progress.after_step(sim, s);
     if (stop) break;
   }
-  if (settings.progress) std::fprintf(stderr, "\r%100s\r", "");
-  result.steps = sim.step_count - first_step;
+  progress.finish();
+  series.flush();
+  result.steps = sim.step_count - record.loop_first_step;
+  result.session_steps = sim.step_count - first_step;
   result.wall_s = omp_get_wtime() - start;
   return result;
 }
@@ -204,7 +310,8 @@ nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, c
   j["simulated_time_s"] = sim.time;
   j["threads"] = omp_get_max_threads();
   j["wall_s"] = loop.wall_s;
-  j["particle_steps_per_s"] = loop.wall_s > 0 ? static_cast<double>(n) * static_cast<double>(loop.steps) / loop.wall_s : 0.0;
+  j["particle_steps_per_s"] =
+      loop.wall_s > 0 ? static_cast<double>(n) * static_cast<double>(loop.session_steps) / loop.wall_s : 0.0;
   j["neighbour_rebuilds"] = sim.rebuild_count;
   j["body_contact_rebuilds"] = sim.body_rebuild_count;
   const EnergySnapshot e = sim.energy_snapshot();
@@ -220,6 +327,9 @@ nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, c
                    {"boundary_work", e.ledger.boundary_work},
                    {"gravity_work", e.ledger.gravity_work}};
   if (!loop.stop_reason.empty()) j["stop_reason"] = loop.stop_reason;
+  // false: stopped by a signal before its end (`demcrete run --restart` continues it).
+  j["completed"] = loop.interrupted_by == 0;
+  if (!loop.checkpoint.empty()) j["checkpoint"] = loop.checkpoint;
   return j;
 }
 
@@ -227,8 +337,9 @@ std::string performance_report(const Simulation& sim, const LoopResult& loop) {
   const double n = static_cast<double>(sim.particles.size());
   std::string r;
   r += fmt::format("Performance: {:.4g} steps/s, {:.4g} DE-steps/s, {} DEs, {} steps in {:.3f} s on {} threads\n",
-                   loop.wall_s > 0 ? loop.steps / loop.wall_s : 0.0, loop.wall_s > 0 ? n * loop.steps / loop.wall_s : 0.0,
-                   sim.particles.size(), loop.steps, loop.wall_s, omp_get_max_threads());
+                   loop.wall_s > 0 ? loop.session_steps / loop.wall_s : 0.0,
+                   loop.wall_s > 0 ? n * loop.session_steps / loop.wall_s : 0.0, sim.particles.size(), loop.session_steps,
+                   loop.wall_s, omp_get_max_threads());
   r += fmt::format("{:<10} | {:>10} | {:>6}\n", "Phase", "time (s)", "%");
   r += "-----------+------------+-------\n";
   double other = loop.wall_s;

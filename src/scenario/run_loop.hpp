@@ -2,18 +2,23 @@
 // snapshots, the progress line, and the end-of-run performance table.
 #pragma once
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "core/simulation.hpp"
+#include "io/checkpoint.hpp"
 
 namespace demcrete {
 
 struct RunSettings {
-  std::string out_dir;    // existing, empty folder
+  std::string out_dir;    // existing, empty folder (a restart: the run's own folder)
   bool quiet = false;     // no progress line, no end-of-run table
   bool progress = false;  // a progress line on the terminal
+  bool progress_records = false;  // off a terminal: a progress record every 5 % or 30 s
+  ScenarioSource source;     // recorded in the checkpoints
+  std::string restart_from;  // a checkpoint to continue from (empty: from t = 0)
 };
 
 // One column of series.csv: the header names the quantity and its unit.
@@ -42,14 +47,21 @@ struct LoopControl {
   std::function<void(const Simulation&)> observe;
   // Extra per-DE fields for the VTK snapshots (e.g. damage).
   std::function<std::vector<struct VtkField>(const Simulation&)> particle_fields;
+  // The scenario's own run state (what observe and stop accumulate), by name,
+  // for the checkpoints: saved after a step, restored before the next one.
+  std::function<void(std::map<std::string, std::vector<double>>&)> save_state;
+  std::function<void(const std::map<std::string, std::vector<double>>&)> restore_state;
 };
 
 struct LoopResult {
-  std::int64_t steps = 0;
+  std::int64_t steps = 0;          // since the run began (across restarts)
+  std::int64_t session_steps = 0;  // by this process, in wall_s
   double wall_s = 0.0;
   double max_abs_balance_error = 0.0;
   double final_balance_error = 0.0;
   std::string stop_reason;  // empty when all steps ran
+  int interrupted_by = 0;   // the signal (SIGINT, SIGTERM) that stopped it, or 0
+  std::string checkpoint;   // the last checkpoint written, if any
 };
 
 // A loop of `steps` steps (overridden by simulation.steps or duration_s when
@@ -62,7 +74,10 @@ LoopControl loop_control(const SimulationParams& p, double dt, std::int64_t step
 // damage field of a run with cohesive links.
 void add_standard_outputs(LoopControl& control, bool with_links, LinkSampleHook on_sample = {});
 
-// Runs the loop, writing series.csv, vtk/ and the .pvd index into settings.out_dir.
+// Runs the loop, writing series.csv, vtk/ and the .pvd index into settings.out_dir,
+// and checkpoints there (simulation.checkpoint_every_s / _steps, and on SIGINT or
+// SIGTERM, which stop it after the step). With settings.restart_from, continues
+// from that checkpoint: the same rows, snapshots and bits as a run never stopped.
 LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettings& settings);
 
 // Keys every summary.json has (SPEC 7), from the simulation and the loop.

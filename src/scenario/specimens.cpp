@@ -72,6 +72,14 @@ Wall platen(double z, const Vec3& normal, const Vec3& velocity, double friction_
   return w;
 }
 
+// A named vector of the scenario's state in a checkpoint.
+std::vector<double> state_values(const std::map<std::string, std::vector<double>>& state, const std::string& name,
+                                 const RunSettings& settings) {
+  const auto it = state.find(name);
+  if (it == state.end()) throw CheckpointError(settings.restart_from, "damaged: no scenario_state " + name);
+  return it->second;
+}
+
 // Secant modulus level / strain at the first point of the loading curve where the
 // stress reaches `level` (linear interpolation between samples); 0 if it never does.
 double secant_at_fraction(const std::vector<double>& strain, const std::vector<double>& stress, double level,
@@ -214,6 +222,19 @@ class UniaxialRun : public PreparedRun {
       }
       return false;
     };
+    control.save_state = [this](std::map<std::string, std::vector<double>>& state) {
+      state["strain"] = strain_, state["stress"] = stress_, state["lateral_strain"] = lateral_;
+      state["gauge_strain"] = gauge_strain_, state["kinetic"] = kinetic_, state["elastic"] = elastic_;
+      state["peak"] = {peak_, strain_at_peak_};
+    };
+    control.restore_state = [this, &settings](const std::map<std::string, std::vector<double>>& state) {
+      const auto get = [&](const std::string& name) { return state_values(state, name, settings); };
+      strain_ = get("strain"), stress_ = get("stress"), lateral_ = get("lateral_strain");
+      gauge_strain_ = get("gauge_strain"), kinetic_ = get("kinetic"), elastic_ = get("elastic");
+      const std::vector<double> peak = get("peak");
+      if (peak.size() != 2) throw CheckpointError(settings.restart_from, "damaged: scenario_state peak");
+      peak_ = peak[0], strain_at_peak_ = peak[1];
+    };
     const LoopResult loop = run_loop(sim_, control, settings);
     write_final_csv((std::filesystem::path(settings.out_dir) / "final.csv").string(), sim_);
     nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, "uniaxial");
@@ -343,6 +364,18 @@ class HydrostaticRun : public PreparedRun {
         return true;
       }
       return false;
+    };
+    control.save_state = [this](std::map<std::string, std::vector<double>>& state) {
+      state["curve_strain"] = curve_strain_, state["curve_stress"] = curve_stress_;
+      state["phase"] = {unloading_ ? 1.0 : 0.0, max_stress_, strain_at_max_, permanent_, deviator_at_max_};
+    };
+    control.restore_state = [this, &settings](const std::map<std::string, std::vector<double>>& state) {
+      curve_strain_ = state_values(state, "curve_strain", settings);
+      curve_stress_ = state_values(state, "curve_stress", settings);
+      const std::vector<double> phase = state_values(state, "phase", settings);
+      if (phase.size() != 5) throw CheckpointError(settings.restart_from, "damaged: scenario_state phase");
+      unloading_ = phase[0] != 0.0;
+      max_stress_ = phase[1], strain_at_max_ = phase[2], permanent_ = phase[3], deviator_at_max_ = phase[4];
     };
     const LoopResult loop = run_loop(sim_, control, settings);
     if (permanent_ < 0) permanent_ = volumetric_strain();

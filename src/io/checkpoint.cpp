@@ -1,0 +1,613 @@
+// The checkpoint file (docs/reliability.md has the layout). One list of fields,
+// CheckpointAccess::visit, is walked by the writer and by the reader alike, so the
+// two cannot disagree on a name, a type or the order the checksum runs over.
+#include "io/checkpoint.hpp"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <type_traits>
+
+#include "io/atomic_file.hpp"
+
+#ifndef DEMCRETE_VERSION
+#define DEMCRETE_VERSION "unknown"
+#endif
+
+namespace demcrete {
+
+const char* demcrete_version() { return DEMCRETE_VERSION; }
+
+std::string checkpoint_name(std::int64_t index) { return "checkpoint-" + std::to_string(index % 2) + ".h5"; }
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kFormatName = "demcrete checkpoint";
+
+// FNV-1a, 64 bits, over every dataset's and attribute's name, size and bytes, in visiting order.
+struct Fnv1a {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  void add(const void* data, std::size_t bytes) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) hash = (hash ^ b[i]) * 0x100000001b3ull;
+  }
+  void add_item(const std::string& path, const void* data, std::size_t bytes) {
+    add(path.data(), path.size());
+    const std::uint64_t n = bytes;
+    add(&n, sizeof n);
+    add(data, bytes);
+  }
+};
+
+// The stored element of a value type: its HDF5 type and the number of columns.
+template <class T>
+struct Element {
+  using Scalar = T;
+  static constexpr std::size_t columns = 1;
+};
+template <>
+struct Element<Vec3> {
+  using Scalar = double;
+  static constexpr std::size_t columns = 3;
+};
+template <>
+struct Element<std::array<double, 4>> {
+  using Scalar = double;
+  static constexpr std::size_t columns = 4;
+};
+
+template <class S>
+hid_t native_type() {
+  if constexpr (std::is_same_v<S, double>) return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<S, std::uint8_t>) return H5T_NATIVE_UINT8;
+  else if constexpr (std::is_same_v<S, std::uint32_t>) return H5T_NATIVE_UINT32;
+  else if constexpr (std::is_same_v<S, std::int32_t>) return H5T_NATIVE_INT32;
+  else if constexpr (std::is_same_v<S, std::int64_t>) return H5T_NATIVE_INT64;
+  else if constexpr (std::is_same_v<S, std::uint64_t>) return H5T_NATIVE_UINT64;
+  else static_assert(sizeof(S) == 0, "no HDF5 type for this element");
+}
+
+// An HDF5 handle closed by its destructor.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : id_(other.id_), close_(other.close_) { other.id_ = -1; }
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+Handle string_type(std::size_t length) {
+  Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
+  H5Tset_size(t.get(), std::max<std::size_t>(1, length));
+  H5Tset_strpad(t.get(), H5T_STR_NULLPAD);
+  return t;
+}
+
+std::pair<std::string, std::string> split_path(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  if (slash == std::string::npos) return {"/", path};
+  return {"/" + path.substr(0, slash), path.substr(slash + 1)};
+}
+
+void silence_hdf5() {
+  static const bool done = [] { return H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr) >= 0; }();
+  (void)done;
+}
+
+class Writer {
+ public:
+  static constexpr bool writing = true;
+
+  explicit Writer(const std::string& path) : path_(path), file_(create(path), H5Fclose) {
+    if (!file_.valid()) fail("cannot create the file");
+  }
+  void close() {
+    if (H5Fflush(file_.get(), H5F_SCOPE_GLOBAL) < 0) fail("cannot write the file");
+  }
+
+  template <class T>
+  void values(const std::string& name, const std::vector<T>& v) {
+    using S = typename Element<T>::Scalar;
+    constexpr std::size_t cols = Element<T>::columns;
+    const hsize_t dims[2] = {static_cast<hsize_t>(v.size()), cols};
+    Handle space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose);
+    Handle set(H5Dcreate2(file_.get(), ("/" + name).c_str(), native_type<S>(), space.get(), link_properties(),
+                          H5P_DEFAULT, H5P_DEFAULT),
+               H5Dclose);
+    static const S none{};
+    const void* data = v.empty() ? static_cast<const void*>(&none) : static_cast<const void*>(v.data());
+    if (!set.valid() || H5Dwrite(set.get(), native_type<S>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+      fail("cannot write " + name);
+    checksum.add_item(name, v.data(), v.size() * sizeof(T));
+  }
+
+  template <class T>
+  void scalar(const std::string& name, const T& x) {
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    write_attribute(name, native_type<T>(), space.get(), &x);
+    checksum.add_item(name, &x, sizeof x);
+  }
+
+  void text(const std::string& name, const std::string& s) {
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle type = string_type(s.size());
+    const std::string padded = s.empty() ? std::string(1, '\0') : s;
+    Handle set(H5Dcreate2(file_.get(), ("/" + name).c_str(), type.get(), space.get(), link_properties(), H5P_DEFAULT,
+                          H5P_DEFAULT),
+               H5Dclose);
+    if (!set.valid() || H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, padded.data()) < 0)
+      fail("cannot write " + name);
+    checksum.add_item(name, s.data(), s.size());
+  }
+
+  // Root attributes outside the checksum (the format, the version, the checksum itself).
+  void header_text(const std::string& name, const std::string& s) {
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle type = string_type(s.size());
+    const std::string padded = s.empty() ? std::string(1, '\0') : s;
+    write_attribute(name, type.get(), space.get(), padded.data());
+  }
+  template <class T>
+  void header_scalar(const std::string& name, const T& x) {
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    write_attribute(name, native_type<T>(), space.get(), &x);
+  }
+
+  Fnv1a checksum;
+
+ private:
+  static hid_t create(const std::string& path) {
+    Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    // Object headers with checksums of their own (the 1.8 format and later).
+    H5Pset_libver_bounds(access.get(), H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    return H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
+  }
+  hid_t link_properties() {
+    if (!lcpl_) {
+      lcpl_ = std::make_unique<Handle>(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+      H5Pset_create_intermediate_group(lcpl_->get(), 1);
+    }
+    return lcpl_->get();
+  }
+  hid_t group(const std::string& g) {
+    if (g == "/") return H5Oopen(file_.get(), "/", H5P_DEFAULT);
+    if (H5Lexists(file_.get(), g.c_str(), H5P_DEFAULT) > 0) return H5Oopen(file_.get(), g.c_str(), H5P_DEFAULT);
+    return H5Gcreate2(file_.get(), g.c_str(), link_properties(), H5P_DEFAULT, H5P_DEFAULT);
+  }
+  void write_attribute(const std::string& name, hid_t type, hid_t space, const void* data) {
+    const auto [g, leaf] = split_path(name);
+    Handle object(group(g), H5Oclose);
+    Handle attribute(H5Acreate2(object.get(), leaf.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!attribute.valid() || H5Awrite(attribute.get(), type, data) < 0) fail("cannot write " + name);
+  }
+  [[noreturn]] void fail(const std::string& what) const { throw std::runtime_error(path_ + ": " + what); }
+
+  std::string path_;
+  Handle file_;
+  std::unique_ptr<Handle> lcpl_;
+};
+
+class Reader {
+ public:
+  static constexpr bool writing = false;
+
+  explicit Reader(const std::string& path) : path_(path), file_(open(path), H5Fclose) {
+    if (!file_.valid()) fail("not a readable HDF5 file (truncated or damaged?)");
+  }
+
+  template <class T>
+  void values(const std::string& name, std::vector<T>& v) {
+    using S = typename Element<T>::Scalar;
+    constexpr std::size_t cols = Element<T>::columns;
+    Handle set(H5Dopen2(file_.get(), ("/" + name).c_str(), H5P_DEFAULT), H5Dclose);
+    if (!set.valid()) fail("damaged: no dataset " + name);
+    Handle space(H5Dget_space(set.get()), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    const int rank = H5Sget_simple_extent_ndims(space.get());
+    if (rank != (cols == 1 ? 1 : 2) || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0 ||
+        (cols > 1 && dims[1] != cols))
+      fail("damaged: dataset " + name + " has the wrong shape");
+    check_rows(name, dims[0]);
+    v.resize(dims[0]);
+    static S none{};
+    void* data = v.empty() ? static_cast<void*>(&none) : static_cast<void*>(v.data());
+    if (H5Dread(set.get(), native_type<S>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+      fail("damaged: cannot read dataset " + name);
+    checksum.add_item(name, v.data(), v.size() * sizeof(T));
+  }
+
+  template <class T>
+  void scalar(const std::string& name, T& x) {
+    read_attribute(name, native_type<T>(), &x);
+    checksum.add_item(name, &x, sizeof x);
+  }
+
+  void text(const std::string& name, std::string& s) {
+    Handle set(H5Dopen2(file_.get(), ("/" + name).c_str(), H5P_DEFAULT), H5Dclose);
+    if (!set.valid()) fail("damaged: no dataset " + name);
+    Handle stored(H5Dget_type(set.get()), H5Tclose);
+    const std::size_t size = H5Tget_size(stored.get());
+    if (H5Tget_class(stored.get()) != H5T_STRING || size == 0) fail("damaged: dataset " + name + " is not text");
+    Handle type = string_type(size);
+    s.assign(size, '\0');
+    if (H5Dread(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()) < 0)
+      fail("damaged: cannot read dataset " + name);
+    while (!s.empty() && s.back() == '\0') s.pop_back();
+    checksum.add_item(name, s.data(), s.size());
+  }
+
+  std::string header_text(const std::string& name) {
+    Handle attribute(H5Aopen_by_name(file_.get(), "/", name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!attribute.valid()) return {};
+    Handle stored(H5Aget_type(attribute.get()), H5Tclose);
+    const std::size_t size = H5Tget_size(stored.get());
+    if (H5Tget_class(stored.get()) != H5T_STRING || size == 0) return {};
+    Handle type = string_type(size);
+    std::string s(size, '\0');
+    if (H5Aread(attribute.get(), type.get(), s.data()) < 0) return {};
+    while (!s.empty() && s.back() == '\0') s.pop_back();
+    return s;
+  }
+  template <class T>
+  bool header_scalar(const std::string& name, T& x) {
+    Handle attribute(H5Aopen_by_name(file_.get(), "/", name.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    return attribute.valid() && H5Aread(attribute.get(), native_type<T>(), &x) >= 0;
+  }
+
+  [[noreturn]] void fail(const std::string& what) const { throw CheckpointError(path_, what); }
+
+  Fnv1a checksum;
+
+ private:
+  static hid_t open(const std::string& path) {
+    silence_hdf5();
+    if (H5Fis_hdf5(path.c_str()) <= 0) return -1;
+    return H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  }
+  // Every dataset of one group has one row per item of that group.
+  void check_rows(const std::string& name, hsize_t rows) {
+    const std::string g = split_path(name).first;
+    auto [it, inserted] = rows_.emplace(g, rows);
+    if (!inserted && it->second != rows)
+      fail("damaged: dataset " + name + " has " + std::to_string(rows) + " rows, the others of " + g + " " +
+           std::to_string(it->second));
+  }
+  void read_attribute(const std::string& name, hid_t type, void* data) {
+    const auto [g, leaf] = split_path(name);
+    Handle attribute(H5Aopen_by_name(file_.get(), g.c_str(), leaf.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+    if (!attribute.valid() || H5Aread(attribute.get(), type, data) < 0) fail("damaged: cannot read attribute " + name);
+  }
+
+  std::string path_;
+  Handle file_;
+  std::map<std::string, hsize_t> rows_;
+};
+
+// One column of a struct array (the packed LinkHistory, walls, bodies, their
+// contacts): copied field by field through get/set.
+template <class T, class Io, class Objects, class Get, class Set>
+void column(Io& io, const std::string& name, Objects& objects, Get get, Set set) {
+  std::vector<T> v;
+  if constexpr (Io::writing) {
+    v.reserve(objects.size());
+    for (const auto& o : objects) v.push_back(static_cast<T>(get(o)));
+  }
+  io.values(name, v);
+  if constexpr (!Io::writing) {
+    objects.resize(v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) set(objects[k], v[k]);
+  }
+}
+
+template <class Io, class Ledger>
+void ledger(Io& io, const std::string& g, Ledger& e) {
+  io.scalar(g + "/damping", e.damping);
+  io.scalar(g + "/friction", e.friction);
+  io.scalar(g + "/plastic", e.plastic);
+  io.scalar(g + "/rupture", e.rupture);
+  io.scalar(g + "/boundary_work", e.boundary_work);
+  io.scalar(g + "/gravity_work", e.gravity_work);
+  std::vector<double> regions(e.damping_by_region.begin(), e.damping_by_region.end());
+  io.values(g + "/damping_by_region", regions);
+  if constexpr (!Io::writing) {
+    if (regions.size() != e.damping_by_region.size()) io.fail("damaged: " + g + "/damping_by_region");
+    std::copy(regions.begin(), regions.end(), e.damping_by_region.begin());
+  }
+}
+
+template <class Io, class Entries>
+void pvd(Io& io, const std::string& g, Entries& entries) {
+  std::vector<double> times;
+  std::vector<std::int32_t> parts;
+  std::string files;
+  if constexpr (Io::writing) {
+    for (const PvdEntry& e : entries) {
+      times.push_back(e.time);
+      parts.push_back(e.part);
+      files += e.file + "\n";
+    }
+  }
+  io.values(g + "/time", times);
+  io.values(g + "/part", parts);
+  io.text(g + "/files", files);  // one name a line
+  if constexpr (!Io::writing) {
+    entries.clear();
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      const std::size_t end = files.find('\n', start);
+      if (end == std::string::npos) io.fail("damaged: " + g + "/files has fewer names than times");
+      entries.push_back({times[k], files.substr(start, end - start), parts[k]});
+      start = end + 1;
+    }
+  }
+}
+
+template <class Io, class Record>
+void visit_record(Io& io, Record& r) {
+  io.text("run/scenario_text", r.source.text);
+  io.text("run/scenario_file", r.source.file);
+  io.text("run/scenario_directory", r.source.directory);
+  io.text("run/scenario_default_name", r.source.default_name);
+  std::string sets = nlohmann::json(r.source.sets).dump();
+  io.text("run/scenario_sets_json", sets);
+  if constexpr (!Io::writing) {
+    const nlohmann::json j = nlohmann::json::parse(sets, nullptr, false);
+    if (!j.is_array()) io.fail("damaged: run/scenario_sets_json");
+    r.source.sets.clear();
+    for (const auto& s : j) r.source.sets.push_back(s.is_string() ? s.get<std::string>() : std::string());
+  }
+  io.scalar("run/loop_first_step", r.loop_first_step);
+  io.scalar("run/series_rows", r.series_rows);
+  io.scalar("run/series_bytes", r.series_bytes);
+  io.scalar("run/checkpoints_written", r.checkpoints_written);
+  io.scalar("run/max_abs_balance_error", r.max_abs_balance_error);
+  io.scalar("run/final_balance_error", r.final_balance_error);
+  pvd(io, "run/pvd_particles", r.particle_snapshots);
+  pvd(io, "run/pvd_links", r.link_snapshots);
+  pvd(io, "run/pvd_bodies", r.body_snapshots);
+  std::string names;
+  if constexpr (Io::writing)
+    for (const auto& [name, values] : r.scenario_state) names += name + "\n";
+  io.text("scenario_state/names", names);  // one name a line
+  std::size_t start = 0;
+  for (std::size_t end; (end = names.find('\n', start)) != std::string::npos; start = end + 1) {
+    const std::string name = names.substr(start, end - start);
+    if constexpr (Io::writing) io.values("scenario_state/values/" + name, r.scenario_state.at(name));
+    else io.values("scenario_state/values/" + name, r.scenario_state[name]);
+  }
+}
+
+}  // namespace
+
+// Friend of Simulation: the state the step reads, its private part included.
+struct CheckpointAccess {
+  template <class Io, class Sim>
+  static void visit(Io& io, Sim& sim) {
+    auto& P = sim.particles;
+    io.values("particles/position", P.position);
+    io.values("particles/velocity", P.velocity);
+    io.values("particles/angular_velocity", P.angular_velocity);
+    io.values("particles/force", P.force);
+    io.values("particles/torque", P.torque);
+    io.values("particles/radius", P.radius);
+    io.values("particles/mass", P.mass);
+    column<std::uint8_t>(io, "particles/material", P.material, [](Material m) { return static_cast<std::uint8_t>(m); },
+                         [](Material& m, std::uint8_t v) { m = static_cast<Material>(v); });
+    io.values("particles/fixed", P.fixed);
+    io.values("damping_region/region", sim.damping_region);
+
+    auto& S = sim.interactions;
+    io.values("interactions/first", S.first);
+    io.values("interactions/second", S.second);
+    // LinkHistory is packed: copied field by field.
+    column<double>(io, "interactions/d_init", S.history, [](const LinkHistory& h) { return h.d_init; },
+                   [](LinkHistory& h, double v) { h.d_init = v; });
+    column<double>(io, "interactions/max_closure", S.history, [](const LinkHistory& h) { return h.max_closure; },
+                   [](LinkHistory& h, double v) { h.max_closure = v; });
+    column<double>(io, "interactions/max_opening", S.history, [](const LinkHistory& h) { return h.max_opening; },
+                   [](LinkHistory& h, double v) { h.max_opening = v; });
+    column<std::uint8_t>(io, "interactions/state", S.history, [](const LinkHistory& h) { return static_cast<std::uint8_t>(h.state); },
+                         [](LinkHistory& h, std::uint8_t v) { h.state = static_cast<LinkState>(v); });
+    column<std::uint8_t>(io, "interactions/flags", S.history, [](const LinkHistory& h) { return h.flags; },
+                         [](LinkHistory& h, std::uint8_t v) { h.flags = v; });
+    column<std::uint8_t>(io, "interactions/kind", S.history, [](const LinkHistory& h) { return static_cast<std::uint8_t>(h.kind); },
+                         [](LinkHistory& h, std::uint8_t v) { h.kind = static_cast<InteractionKind>(v); });
+    io.values("interactions/shear_force", S.shear_force);
+    io.values("interactions/moment", S.moment);
+    io.values("interactions/normal_force", S.normal_force);
+    io.values("apart_wake/level", sim.apart_wake_);
+
+    auto& W = sim.walls;
+    column<Vec3>(io, "walls/point", W, [](const Wall& w) { return w.point; }, [](Wall& w, const Vec3& v) { w.point = v; });
+    column<Vec3>(io, "walls/normal", W, [](const Wall& w) { return w.normal; }, [](Wall& w, const Vec3& v) { w.normal = v; });
+    column<Vec3>(io, "walls/velocity", W, [](const Wall& w) { return w.velocity; },
+                 [](Wall& w, const Vec3& v) { w.velocity = v; });
+    column<double>(io, "walls/tan_friction", W, [](const Wall& w) { return w.tan_friction; },
+                   [](Wall& w, double v) { w.tan_friction = v; });
+    column<Vec3>(io, "walls/force", W, [](const Wall& w) { return w.force; }, [](Wall& w, const Vec3& v) { w.force = v; });
+    io.values("walls/point_at_build", sim.wall_point_at_build_);
+
+    auto& B = sim.bodies;
+    using Body = RigidBody;
+    column<double>(io, "bodies/mass", B, [](const Body& b) { return b.mass; }, [](Body& b, double v) { b.mass = v; });
+    column<Vec3>(io, "bodies/inertia_body", B, [](const Body& b) { return b.inertia_body; },
+                 [](Body& b, const Vec3& v) { b.inertia_body = v; });
+    column<Vec3>(io, "bodies/position", B, [](const Body& b) { return b.position; },
+                 [](Body& b, const Vec3& v) { b.position = v; });
+    column<Vec3>(io, "bodies/velocity", B, [](const Body& b) { return b.velocity; },
+                 [](Body& b, const Vec3& v) { b.velocity = v; });
+    column<Vec3>(io, "bodies/angular_velocity", B, [](const Body& b) { return b.angular_velocity; },
+                 [](Body& b, const Vec3& v) { b.angular_velocity = v; });
+    using Quat = std::array<double, 4>;  // w, x, y, z
+    column<Quat>(io, "bodies/orientation_wxyz", B,
+                 [](const Body& b) { return Quat{b.orientation.w(), b.orientation.x(), b.orientation.y(), b.orientation.z()}; },
+                 [](Body& b, const Quat& q) { b.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]); });
+    column<Vec3>(io, "bodies/force", B, [](const Body& b) { return b.force; }, [](Body& b, const Vec3& v) { b.force = v; });
+    column<Vec3>(io, "bodies/torque", B, [](const Body& b) { return b.torque; }, [](Body& b, const Vec3& v) { b.torque = v; });
+    column<std::uint8_t>(io, "bodies/fixed", B, [](const Body& b) { return b.fixed; },
+                         [](Body& b, std::uint8_t v) { b.fixed = v != 0; });
+    column<std::uint8_t>(io, "bodies/nose", B, [](const Body& b) { return static_cast<std::uint8_t>(b.nose); },
+                         [](Body& b, std::uint8_t v) { b.nose = static_cast<NoseShape>(v); });
+    column<double>(io, "bodies/radius", B, [](const Body& b) { return b.radius; }, [](Body& b, double v) { b.radius = v; });
+    column<double>(io, "bodies/tail_z", B, [](const Body& b) { return b.tail_z; }, [](Body& b, double v) { b.tail_z = v; });
+    column<double>(io, "bodies/nose_base_z", B, [](const Body& b) { return b.nose_base_z; },
+                   [](Body& b, double v) { b.nose_base_z = v; });
+    column<double>(io, "bodies/tan_friction", B, [](const Body& b) { return b.tan_friction; },
+                   [](Body& b, double v) { b.tan_friction = v; });
+    io.values("bodies_at_build/position", sim.body_position_at_build_);
+    io.values("bodies_at_build/rotation_since_build", sim.body_rotation_since_build_);
+
+    auto& C = sim.body_contacts;
+    using Contact = BodyContact;
+    column<std::uint32_t>(io, "body_contacts/body", C, [](const Contact& c) { return c.body; },
+                          [](Contact& c, std::uint32_t v) { c.body = v; });
+    column<std::uint32_t>(io, "body_contacts/particle", C, [](const Contact& c) { return c.particle; },
+                          [](Contact& c, std::uint32_t v) { c.particle = v; });
+    column<Vec3>(io, "body_contacts/shear", C, [](const Contact& c) { return c.shear; },
+                 [](Contact& c, const Vec3& v) { c.shear = v; });
+    column<Vec3>(io, "body_contacts/force_on_particle", C, [](const Contact& c) { return c.force_on_particle; },
+                 [](Contact& c, const Vec3& v) { c.force_on_particle = v; });
+    column<Vec3>(io, "body_contacts/torque_on_particle", C, [](const Contact& c) { return c.torque_on_particle; },
+                 [](Contact& c, const Vec3& v) { c.torque_on_particle = v; });
+    column<Vec3>(io, "body_contacts/contact_point", C, [](const Contact& c) { return c.contact_point; },
+                 [](Contact& c, const Vec3& v) { c.contact_point = v; });
+    column<double>(io, "body_contacts/normal_force", C, [](const Contact& c) { return c.normal_force; },
+                   [](Contact& c, double v) { c.normal_force = v; });
+    column<double>(io, "body_contacts/dissipated", C, [](const Contact& c) { return c.dissipated; },
+                   [](Contact& c, double v) { c.dissipated = v; });
+    column<double>(io, "body_contacts/plastic", C, [](const Contact& c) { return c.plastic; },
+                   [](Contact& c, double v) { c.plastic = v; });
+    column<double>(io, "body_contacts/stored", C, [](const Contact& c) { return c.stored; },
+                   [](Contact& c, double v) { c.stored = v; });
+    column<double>(io, "body_contacts/overlap", C, [](const Contact& c) { return c.overlap; },
+                   [](Contact& c, double v) { c.overlap = v; });
+    column<double>(io, "body_contacts/max_closure", C, [](const Contact& c) { return c.max_closure; },
+                   [](Contact& c, double v) { c.max_closure = v; });
+    column<std::uint8_t>(io, "body_contacts/state", C, [](const Contact& c) { return static_cast<std::uint8_t>(c.state); },
+                         [](Contact& c, std::uint8_t v) { c.state = static_cast<LinkState>(v); });
+
+    io.scalar("simulation/dt", sim.dt);
+    io.scalar("simulation/dt_critical", sim.dt_critical);
+    io.scalar("simulation/time", sim.time);
+    io.scalar("simulation/step_count", sim.step_count);
+    io.scalar("simulation/rebuild_count", sim.rebuild_count);
+    io.scalar("simulation/body_rebuild_count", sim.body_rebuild_count);
+    io.scalar("simulation/skin", sim.skin_);
+    io.scalar("simulation/tan_friction", sim.tan_friction_);
+    io.scalar("simulation/max_displacement", sim.max_displacement_);
+    io.scalar("simulation/max_displacement_bodies", sim.max_displacement_bodies_);
+    io.scalar("simulation/kinetic", sim.kinetic_);
+    io.scalar("simulation/elastic", sim.elastic_);
+    io.scalar("simulation/initial_energy", sim.initial_energy_);
+    std::int64_t initial_links = static_cast<std::int64_t>(sim.initial_links_);
+    std::uint8_t first_evaluation = sim.first_evaluation_, rebuild_requested = sim.rebuild_requested_;
+    io.scalar("simulation/initial_links", initial_links);
+    io.scalar("simulation/first_evaluation", first_evaluation);
+    io.scalar("simulation/rebuild_requested", rebuild_requested);
+    if constexpr (!Io::writing) {
+      sim.initial_links_ = static_cast<std::size_t>(initial_links);
+      sim.first_evaluation_ = first_evaluation != 0;
+      sim.rebuild_requested_ = rebuild_requested != 0;
+    }
+    ledger(io, "energy", sim.energy);
+    ledger(io, "energy_half_step_ahead", sim.half_step_ahead_);
+  }
+
+  // After reading: what the step derives from the state (the per-DE index of
+  // the interactions), as the last neighbour build left it.
+  static void finish_read(Simulation& sim) {
+    const std::size_t n = sim.particles.size();
+    sim.interactions.build_adjacency(n, Simulation::force_block_size(n));
+    sim.pair_buffer_.clear();
+    sim.force_block_seconds_.clear();
+    sim.gather_block_seconds_.clear();
+    sim.initialised_ = true;
+  }
+};
+
+void write_checkpoint(const std::string& path, const Simulation& sim, const RunRecord& record) {
+  silence_hdf5();
+  write_file_atomically(path, [&](const std::string& temporary) {
+    {
+      Writer w(temporary);
+      w.header_text("format", kFormatName);
+      w.header_scalar("format_version", kCheckpointFormat);
+      w.header_text("demcrete_version", demcrete_version());
+      CheckpointAccess::visit(w, sim);
+      visit_record(w, record);
+      w.header_scalar("checksum_fnv1a64", w.checksum.hash);
+      w.close();
+    }
+  }, Durability::Synced);
+}
+
+void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record) {
+  Reader r(path);
+  if (r.header_text("format") != kFormatName) r.fail("not a demcrete checkpoint (no format attribute \"demcrete checkpoint\")");
+  std::int64_t format = 0;
+  if (!r.header_scalar("format_version", format) || format != kCheckpointFormat)
+    r.fail("checkpoint format " + std::to_string(format) + ", this demcrete reads format " +
+           std::to_string(kCheckpointFormat));
+  const std::string version = r.header_text("demcrete_version");
+  if (version != demcrete_version())
+    r.fail("written by demcrete " + version + ", this is demcrete " + demcrete_version() +
+           "; restart it with the version that wrote it");
+  std::uint64_t checksum = 0;
+  if (!r.header_scalar("checksum_fnv1a64", checksum)) r.fail("damaged: no checksum attribute");
+  CheckpointAccess::visit(r, sim);
+  visit_record(r, record);
+  if (r.checksum.hash != checksum) r.fail("damaged: the checksum of its data does not match the one it records");
+  const std::size_t n = sim.particles.size();
+  for (std::size_t k = 0; k < sim.interactions.size(); ++k)
+    if (sim.interactions.first[k] >= sim.interactions.second[k] || sim.interactions.second[k] >= n)
+      r.fail("damaged: interaction " + std::to_string(k) + " names DEs out of order or range");
+  CheckpointAccess::finish_read(sim);
+  record.step_count = sim.step_count;
+  record.time = sim.time;
+}
+
+RunRecord inspect_checkpoint(const std::string& path) {
+  Simulation scratch;
+  RunRecord record;
+  read_checkpoint(path, scratch, record);
+  return record;
+}
+
+std::string latest_checkpoint(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec)) {
+    inspect_checkpoint(path);
+    return path;
+  }
+  if (!fs::is_directory(path, ec)) throw CheckpointError(path, "no such run folder or checkpoint file");
+  std::string best;
+  std::int64_t best_step = -1;
+  for (int k = 0; k < 2; ++k) {
+    const std::string file = (fs::path(path) / checkpoint_name(k)).string();
+    if (!fs::exists(file, ec)) continue;
+    const RunRecord r = inspect_checkpoint(file);
+    if (r.step_count > best_step) {
+      best_step = r.step_count;
+      best = file;
+    }
+  }
+  if (best.empty()) throw CheckpointError(path, "no checkpoint-0.h5 or checkpoint-1.h5 in this folder: nothing to restart from");
+  return best;
+}
+
+}  // namespace demcrete

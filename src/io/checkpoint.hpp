@@ -1,0 +1,80 @@
+// Checkpoints (docs/reliability.md): the whole state a run's next step reads, and
+// the state of the loop around it, in one HDF5 file, so that a run continued from
+// it computes the same bits as the run that was never stopped. Versioned and
+// checksummed: a file from another version, or damaged, is refused.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/simulation.hpp"
+#include "io/vtk.hpp"
+
+namespace demcrete {
+
+// The layout's number: written to every file, and a file with another is refused.
+inline constexpr std::int64_t kCheckpointFormat = 1;
+
+// A checkpoint that cannot be used: the file and what is wrong (main prints
+// "error: FILE: what is wrong" and exits 2).
+class CheckpointError : public std::runtime_error {
+ public:
+  CheckpointError(std::string file, const std::string& message)
+      : std::runtime_error(message), file_(std::move(file)) {}
+  std::string formatted() const { return "error: " + file_ + ": " + what(); }
+
+ private:
+  std::string file_;
+};
+
+// Where the run came from: what `demcrete run --restart` rebuilds it from.
+struct ScenarioSource {
+  std::string text;          // the scenario's TOML, as read
+  std::string file;          // the path as given, or "<embedded:NAME>"
+  std::string directory;     // absolute: relative paths in the scenario resolve against it
+  std::string default_name;  // simulation.name when the text has none
+  std::vector<std::string> sets;  // the --set overrides, in order
+};
+
+// The loop's own state and the scenario's (run_loop, scenarios).
+struct RunRecord {
+  ScenarioSource source;
+  std::int64_t step_count = 0;       // set when read: the simulation's step and time
+  double time = 0.0;
+  std::int64_t loop_first_step = 0;  // the step count when the loop began
+  std::int64_t series_rows = 0;      // rows of series.csv (after its header)
+  std::int64_t series_bytes = 0;     // its size in bytes, through the last row
+  std::int64_t checkpoints_written = 0;
+  double max_abs_balance_error = 0.0;
+  double final_balance_error = 0.0;
+  std::vector<PvdEntry> particle_snapshots, link_snapshots, body_snapshots;
+  // The scenario's values accumulated while it runs (maxima, curves, phases), by name.
+  std::map<std::string, std::vector<double>> scenario_state;
+};
+
+// Writes the checkpoint whole to a temporary beside `path`, syncs it, renames it.
+void write_checkpoint(const std::string& path, const Simulation& sim, const RunRecord& record);
+
+// Reads a checkpoint into `sim` (DEs, interactions, walls, bodies, their contacts,
+// energies, neighbour-list state, step and time) and `record`. `sim` must hold the
+// parameters of the scenario it came from (a rebuilt run): the file holds no
+// parameter. Throws CheckpointError when the file is not one of this version's
+// checkpoints or fails its checksum.
+void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record);
+
+// Checks a checkpoint whole (format, version, checksum) and returns its record.
+RunRecord inspect_checkpoint(const std::string& path);
+
+// The newest valid checkpoint-*.h5 in a run folder (or `path` itself if it names
+// a file). Throws CheckpointError when there is none or one of them is damaged.
+std::string latest_checkpoint(const std::string& path);
+
+// "checkpoint-0.h5" or "checkpoint-1.h5": the two alternate.
+std::string checkpoint_name(std::int64_t index);
+
+// This build's version, as checkpoints record it.
+const char* demcrete_version();
+
+}  // namespace demcrete
