@@ -13,7 +13,7 @@ file(GLOB DEMCRETE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/t
 # "long": minutes of simulation, run in the Release pass only (.ci/run skips them
 # under the sanitizers, where they would take half an hour; the same code paths run
 # there through the shorter tests).
-set(DEMCRETE_LONG_CLI_TESTS test_specimens test_plots test_calibrate test_impact)
+set(DEMCRETE_LONG_CLI_TESTS test_specimens test_plots test_calibrate test_impact test_kill test_checkpoint_impact)
 foreach(script ${DEMCRETE_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:demcrete> ${PROJECT_SOURCE_DIR})
