@@ -279,9 +279,11 @@ class Reader {
     if (H5Fis_hdf5(path.c_str()) <= 0) return -1;
     return H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   }
-  // Every dataset of one group has one row per item of that group.
+  // Every dataset of one group has one row per item of that group (the
+  // scenario's named values excepted: each has a length of its own).
   void check_rows(const std::string& name, hsize_t rows) {
     const std::string g = split_path(name).first;
+    if (g == "/scenario_state/values") return;
     auto [it, inserted] = rows_.emplace(g, rows);
     if (!inserted && it->second != rows)
       fail("damaged: dataset " + name + " has " + std::to_string(rows) + " rows, the others of " + g + " " +

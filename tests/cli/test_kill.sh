@@ -46,7 +46,7 @@ while [ "$kills" -lt "$target" ]; do
     fi
     pid=$!
     threads=$((3 - threads))
-    # 0 to 1 s: before the first checkpoint, between two, while one is written, or too late.
+    # 0 to 2 s: before the first checkpoint, between two, while one is written, or too late.
     sleep "$((RANDOM % 2)).$((RANDOM % 10))$((RANDOM % 10))"
     if kill -KILL "$pid" 2> /dev/null; then
       wait "$pid" 2> /dev/null || true

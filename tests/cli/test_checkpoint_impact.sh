@@ -1,0 +1,52 @@
+# Checkpoint and restart on a short impact (a coarse reinforced slab, the
+# missile, its contacts with their compaction history, the damping regions, the
+# scenario's own maxima): stopped once by SIGTERM and once by SIGKILL at some
+# moment, restarted on the other thread count, it ends with final.csv,
+# series.csv, damage.csv and the final sections identical to the bit with the
+# run never stopped.
+source "$(dirname "$0")/common.sh"
+cat > "$WORK/small.toml" <<'TOML'
+[simulation]
+type = "impact"
+name = "small-impact"
+duration_s = 0.0002
+damping = 0.1
+vtk_every = 200
+checkpoint_every_steps = 50
+[slab]
+size_m = [0.4, 0.4, 0.1]
+fixed_border_m = 0.05
+[rebar]
+bars_per_layer = 6
+des_per_bar = 36
+cover_m = 0.012
+[packing]
+r_min_m = 0.008
+r_max_m = 0.016
+[missile]
+mass_kg = 2.0
+diameter_m = 0.1
+velocity_m_s = 150.0
+standoff_m = 0.002
+TOML
+export DEMCRETE_CACHE="$WORK/cache"
+"$DEMCRETE" run "$WORK/small.toml" --out "$WORK/ref" --threads 2 --quiet > /dev/null || fail "reference run"
+
+stop_and_restart() {  # signal threads_before threads_after
+  local dir="$WORK/$1"
+  "$DEMCRETE" run "$WORK/small.toml" --out "$dir" --threads "$2" --quiet > /dev/null 2> "$dir.err" &
+  local pid=$!
+  for _ in $(seq 1500); do [ -e "$dir/checkpoint-0.h5" ] && break; sleep 0.02; done
+  [ -e "$dir/checkpoint-0.h5" ] || fail "SIG$1: no checkpoint written"
+  sleep "$((RANDOM % 3)).$((RANDOM % 10))"
+  kill "-$1" "$pid" || fail "SIG$1: the run ended before the signal"
+  wait "$pid" || true
+  "$DEMCRETE" run --restart "$dir" --threads "$3" --quiet > /dev/null || fail "SIG$1: restart failed"
+  for f in final.csv series.csv damage.csv sections/des_final.csv sections/links_final.csv; do
+    cmp "$WORK/ref/$f" "$dir/$f" || fail "SIG$1 at $2 threads, restart at $3: $f differs"
+  done
+  grep -q '"completed": true' "$dir/summary.json" || fail "SIG$1: the restarted run lacks completed: true"
+}
+stop_and_restart TERM 1 2
+stop_and_restart KILL 2 1
+echo "1 passed, 0 failed"
