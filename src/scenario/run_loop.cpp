@@ -329,7 +329,7 @@ nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, c
   if (!loop.stop_reason.empty()) j["stop_reason"] = loop.stop_reason;
   // false: stopped by a signal before its end (`demcrete run --restart` continues it).
   j["completed"] = loop.interrupted_by == 0;
-  if (!loop.checkpoint.empty()) j["checkpoint"] = loop.checkpoint;
+  if (loop.interrupted_by != 0 && !loop.checkpoint.empty()) j["checkpoint"] = loop.checkpoint;
   return j;
 }
 

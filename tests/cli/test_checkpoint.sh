@@ -56,6 +56,43 @@ stop_and_restart() {  # signal expected_status threads_before threads_after
 stop_and_restart INT 130 1 2
 stop_and_restart TERM 143 2 1
 
+# A specimen (hydrostatic: its loading phase, its curve and maximum are the
+# scenario's own state): stopped by SIGTERM, restarted, the same bits and summary.
+export DEMCRETE_CACHE="$WORK/cache"
+cube=(--set specimen.edge_m=0.04 --set specimen.max_mean_stress_pa=50e6 --set packing.r_min_m=0.0035
+      --set packing.r_max_m=0.007 --set simulation.checkpoint_every_steps=100)
+"$DEMCRETE" run "$SRC/examples/hydrostatic.toml" --out "$WORK/cube-ref" --threads 2 --quiet "${cube[@]}" > /dev/null ||
+  fail "hydrostatic reference run"
+"$DEMCRETE" run "$SRC/examples/hydrostatic.toml" --out "$WORK/cube" --threads 1 --quiet "${cube[@]}" > /dev/null 2>&1 &
+pid=$!
+for _ in $(seq 500); do [ -e "$WORK/cube/checkpoint-0.h5" ] && break; sleep 0.02; done
+sleep "0.$((RANDOM % 10))"
+kill -TERM "$pid" || fail "hydrostatic: the run ended before the signal"
+status=0
+wait "$pid" || status=$?
+[ "$status" -eq 143 ] || fail "hydrostatic: exit status $status after SIGTERM"
+"$DEMCRETE" run --restart "$WORK/cube" --threads 2 --quiet > /dev/null || fail "hydrostatic: restart failed"
+for f in final.csv series.csv; do cmp "$WORK/cube-ref/$f" "$WORK/cube/$f" || fail "hydrostatic: $f differs"; done
+/usr/bin/python3 - "$WORK/cube-ref/summary.json" "$WORK/cube/summary.json" <<'PY' || fail "hydrostatic: summary.json differs"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:])
+timing = {"wall_s", "particle_steps_per_s", "threads", "packing"}
+diff = [k for k in a if k not in timing and a[k] != b.get(k)]
+assert not diff, diff
+PY
+
+# Off a terminal: a progress record every 5 % on stderr; none with --quiet;
+# the scenario line on stdout.
+write_block_scenario "$WORK/short.toml" 400
+"$DEMCRETE" run "$WORK/short.toml" --out "$WORK/progress" --threads 1 > "$WORK/progress.out" 2> "$WORK/progress.err" ||
+  fail "progress run"
+head -1 "$WORK/progress.out" | grep -q "^demcrete: scenario block" || fail "no scenario line first on stdout"
+for p in $(seq 5 5 95); do
+  grep -q "^progress: $p %, step $((p * 4))/400, t = " "$WORK/progress.err" || fail "no progress record at $p %"
+done
+"$DEMCRETE" run "$WORK/short.toml" --out "$WORK/quiet" --threads 1 --quiet > /dev/null 2> "$WORK/quiet.err"
+[ ! -s "$WORK/quiet.err" ] || fail "--quiet still writes to stderr: $(head -2 "$WORK/quiet.err")"
+
 # The checkpoint, read with a real HDF5 reader.
 ck="$WORK/ref/checkpoint-0.h5"
 if /usr/bin/python3 -c "import h5py" 2> /dev/null; then
