@@ -120,8 +120,9 @@ int run(const RunOptions& o) {
     if (!restart) source = scenario_source(o);
     const int threads = o.threads > 0 ? o.threads : scenario.params.simulation.threads;
     if (threads > 0) omp_set_num_threads(threads);
-    const fs::path out = restart ? fs::path(checkpoint).parent_path()
-                                 : choose_output_folder(o, scenario.params.simulation.name, o.quiet);
+    const fs::path out = !restart ? choose_output_folder(o, scenario.params.simulation.name, o.quiet)
+                         : fs::path(checkpoint).has_parent_path() ? fs::path(checkpoint).parent_path()
+                                                                  : fs::path(".");
     std::unique_ptr<PreparedRun> prepared = prepare_run(scenario);  // reads every input: may still refuse
     fs::create_directories(out);
     RunSettings settings;

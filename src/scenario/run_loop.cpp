@@ -273,11 +273,11 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
     if (control.stop) stop = control.stop(sim, result.stop_reason);
     if (s % control.series_every == 0 || last || stop) sample();
     if (vtk && (s % control.vtk_every == 0 || last || stop)) snapshot();
+    // A checkpoint after a whole step (none after the last: the run is complete).
     const int signal = interrupt_signal();
-    if (!last && !stop &&
-        (signal != 0 || (sp.checkpoint_every_steps > 0 && s % sp.checkpoint_every_steps == 0) ||
-         (sp.checkpoint_every_s > 0.0 && omp_get_wtime() - last_checkpoint >= sp.checkpoint_every_s)))
-      checkpoint();
+    const bool due = signal != 0 || (sp.checkpoint_every_steps > 0 && s % sp.checkpoint_every_steps == 0) ||
+                     (sp.checkpoint_every_s > 0.0 && omp_get_wtime() - last_checkpoint >= sp.checkpoint_every_s);
+    if (due && !last && !stop) checkpoint();
     if (signal != 0 && !last && !stop) {
       result.interrupted_by = signal;
       result.stop_reason = fmt::format("interrupted by {} after step {}", signal_name(signal), sim.step_count);
