@@ -126,20 +126,20 @@ class Progress {
   void after_step(const Simulation& sim, std::int64_t s) {
     if (!settings_.progress && !settings_.progress_records) return;
     const double now = omp_get_wtime();
-    const double rate = (sim.step_count - first_step_) / std::max(now - start_, 1e-9);
-    const std::string eta = format_duration((steps_ - s) / rate);
+    const auto rate = [&] { return (sim.step_count - first_step_) / std::max(now - start_, 1e-9); };
     if (settings_.progress && now - last_ > 0.5) {
       last_ = now;
       std::fprintf(stderr, "\r  t = %.4e s  step %lld/%lld  %.3g DE-steps/s  ETA %s   ", sim.time,
                    static_cast<long long>(s), static_cast<long long>(steps_),
-                   rate * static_cast<double>(sim.particles.size()), eta.c_str());
+                   rate() * static_cast<double>(sim.particles.size()), format_duration((steps_ - s) / rate()).c_str());
       std::fflush(stderr);
     } else if (settings_.progress_records && (s >= next_percent_step() || now - last_ >= 30.0) && s < steps_) {
       last_ = now;
       start_at(s);
       std::fprintf(stderr, "progress: %.0f %%, step %lld/%lld, t = %.6g s, %s elapsed, ETA %s\n",
                    100.0 * static_cast<double>(s) / static_cast<double>(steps_), static_cast<long long>(s),
-                   static_cast<long long>(steps_), sim.time, format_duration(now - start_).c_str(), eta.c_str());
+                   static_cast<long long>(steps_), sim.time, format_duration(now - start_).c_str(),
+                   format_duration((steps_ - s) / rate()).c_str());
       std::fflush(stderr);
     }
   }
