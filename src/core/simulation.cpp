@@ -318,7 +318,8 @@ inline double link_zero_force_distance(const LinkHistory& h, double ri, double r
 inline double contact_reference(const LinkHistory& h, double ri, double rj) {
   const double geometric = ri + rj;
   if (!(h.flags & (kWasCohesive | kWasSteel))) return geometric;
-  return std::min(geometric, h.d_init);
+  const double d_init = h.d_init;  // a copy: std::min takes references, and LinkHistory is packed
+  return std::min(geometric, d_init);
 }
 
 }  // namespace
