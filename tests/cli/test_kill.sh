@@ -29,6 +29,9 @@ point_m = [0.0, 0.0, 0.062]
 normal = [0.0, 0.0, -1.0]
 velocity_m_s = [0.0, 0.0, -10.0]
 TOML
+# No plots (their tools are not found): a kill while the plots are drawn would
+# hit a run already complete, and the kills are for the time loop.
+export DEMCRETE_TOOLS="$WORK/no-tools"
 "$DEMCRETE" run "$WORK/block.toml" --out "$WORK/ref" --threads 2 --quiet > /dev/null || fail "reference run"
 
 kills=0 restarts=0 fresh=0 runs=0 threads=1
@@ -52,6 +55,8 @@ while [ "$kills" -lt "$target" ]; do
       wait "$pid" 2> /dev/null || true
       kills=$((kills + 1))
       /usr/bin/python3 "$SRC/tests/data/check_run_files.py" "$dir" 256 || fail "after kill $kills: a file is not whole"
+      # Killed after its summary was written: the run is complete.
+      grep -q '"completed": true' "$dir/summary.json" 2> /dev/null && break
     else
       wait "$pid" || fail "a run ended with status $?: $(cat "$WORK/err")"
       break
