@@ -29,6 +29,7 @@ velocity_m_s = [0.0, 0.0, -10.0]
 TOML
 }
 write_block_scenario "$WORK/block.toml" 4000
+export DEMCRETE_TOOLS="$WORK/no-tools"  # no plots: not what is tested here, and slow
 "$DEMCRETE" run "$WORK/block.toml" --out "$WORK/ref" --threads 1 --quiet > /dev/null || fail "reference run"
 grep -q '"completed": true' "$WORK/ref/summary.json" || fail "a whole run has completed: true"
 

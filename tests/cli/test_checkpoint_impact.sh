@@ -30,6 +30,7 @@ velocity_m_s = 150.0
 standoff_m = 0.002
 TOML
 export DEMCRETE_CACHE="$WORK/cache"
+export DEMCRETE_TOOLS="$WORK/no-tools"  # no plots: not what is tested here, and slow
 "$DEMCRETE" run "$WORK/small.toml" --out "$WORK/ref" --threads 2 --quiet > /dev/null || fail "reference run"
 
 stop_and_restart() {  # signal threads_before threads_after
