@@ -28,7 +28,10 @@ void sync_path(const std::string& path, int flags) {
 
 std::string temporary_path(const std::string& path) {
   const fs::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp")).string();
+  std::string name(1, '.');  // appended, not "." + ...: GCC 12's -Wrestrict misfires on that
+  name += p.filename().string();
+  name += ".tmp";
+  return (p.parent_path() / name).string();
 }
 
 void commit_file(const std::string& temporary, const std::string& path, Durability durability) {
@@ -37,7 +40,7 @@ void commit_file(const std::string& temporary, const std::string& path, Durabili
     throw std::runtime_error("cannot rename " + temporary + " to " + path + ": " + std::strerror(errno));
   if (durability != Durability::Synced) return;
   std::string folder = fs::path(path).parent_path().string();
-  if (folder.empty()) folder = ".";
+  if (folder.empty()) folder.assign(1, '.');
   sync_path(folder, O_RDONLY | O_DIRECTORY);
 }
 

@@ -100,8 +100,10 @@ Handle string_type(std::size_t length) {
 
 std::pair<std::string, std::string> split_path(const std::string& path) {
   const std::size_t slash = path.rfind('/');
-  if (slash == std::string::npos) return {"/", path};
-  return {"/" + path.substr(0, slash), path.substr(slash + 1)};
+  std::string group(1, '/');  // appended, not "/" + ...: GCC 12's -Wrestrict misfires on that
+  if (slash == std::string::npos) return {group, path};
+  group.append(path, 0, slash);
+  return {group, path.substr(slash + 1)};
 }
 
 void silence_hdf5() {
