@@ -187,6 +187,13 @@ int run_formula(const FormulaOptions& o) {
       throw InputError("formula", 0,
                        "unknown formula '" + o.formula + "'; expected li-chen or fullard");
     }
+    // Inputs within their bounds can still give an overflow (a huge mass on a
+    // tiny diameter): refused, never printed as null.
+    for (const auto& [key, value] : out.items())
+      if (value.is_number() && !std::isfinite(value.get<double>()))
+        throw InputError("formula", -1,
+                         o.formula + " gives a non-finite " + key +
+                             " for these inputs; expected inputs of a real missile and target");
     std::cout << out.dump(2) << '\n';
     return 0;
   } catch (const InputError& e) {

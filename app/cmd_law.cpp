@@ -25,6 +25,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/params.hpp"
+#include "io/input_bounds.hpp"
 #include "io/scenario.hpp"
 #include "laws/concrete_law.hpp"
 #include "laws/contact_law.hpp"
@@ -50,6 +51,7 @@ struct HistoryRow {
   double opening;     // m, u = D - D_init
   double tangential;  // m, s
   double rotation;    // rad, theta
+  long line;          // in the history file
 };
 
 std::string trim(const std::string& text) {
@@ -141,7 +143,14 @@ std::vector<HistoryRow> read_history(const std::string& file) {
       if (!parse_number(cells[k], values[k]))
         throw InputError(file, line_number, std::string(kColumns[k]) + " is '" + cells[k] +
                                                 "'; expected a finite number in " + kUnits[k]);
-    rows.push_back({values[0], values[1], values[2]});
+    const double limits[3] = {bounds::kMaxLength_m, bounds::kMaxLength_m, bounds::kMaxRotation_rad};
+    for (int k = 0; k < 3; ++k)
+      if (!(std::fabs(values[k]) <= limits[k]))
+        throw InputError(file, line_number, std::string(kColumns[k]) + " is '" + cells[k] +
+                                                "', out of range; expected a number in [-" +
+                                                std::to_string(static_cast<long>(limits[k])) + ", " +
+                                                std::to_string(static_cast<long>(limits[k])) + "] " + kUnits[k]);
+    rows.push_back({values[0], values[1], values[2], line_number});
   }
   return rows;
 }
@@ -150,7 +159,9 @@ std::vector<HistoryRow> read_history(const std::string& file) {
 
 double clean(double x) { return x + 0.0; }  // prints -0 as 0
 
-void play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows) {
+// The whole table, or an InputError naming the row whose forces are not finite
+// (nothing is printed then).
+std::string play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows, const std::string& file) {
   const double r1 = setup.link.r1_m;
   const double r2 = setup.link.r2_m;
   const double d_init = setup.link.d_init_m > 0.0 ? setup.link.d_init_m : r1 + r2;
@@ -170,9 +181,9 @@ void play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows)
   history.flags = setup.steel_link ? kWasSteel : kWasCohesive;
   Vec3 shear = Vec3::Zero();
   Vec3 moment = Vec3::Zero();
-  HistoryRow previous{0.0, 0.0, 0.0};
+  HistoryRow previous{0.0, 0.0, 0.0, 0};
 
-  std::fputs("u_m,F_n,F_s,M,state\n", stdout);
+  std::string table = "u_m,F_n,F_s,M,state\n";
   for (const HistoryRow& row : rows) {
     const Vec3 tangential_increment = (row.tangential - previous.tangential) * tangent;
     const Vec3 rotation_increment = (row.rotation - previous.rotation) * axis;
@@ -210,10 +221,19 @@ void play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows)
         shear.setZero();  // separated: the contact and its shear history end
       }
     }
-    std::printf("%.17g,%.17g,%.17g,%.17g,%s\n", clean(row.opening), clean(normal_force),
-                clean(shear.dot(tangent)), clean(moment.dot(axis)), link_state_name(history.state));
+    const double values[4] = {row.opening, normal_force, shear.dot(tangent), moment.dot(axis)};
+    for (double v : values)
+      if (!std::isfinite(v))
+        throw InputError(file, row.line,
+                         "this row gives a non-finite force or moment; expected a history within the "
+                         "law's reach (smaller displacements, or stiffnesses within their bounds)");
+    char text[160];
+    std::snprintf(text, sizeof text, "%.17g,%.17g,%.17g,%.17g,%s\n", clean(values[0]), clean(values[1]),
+                  clean(values[2]), clean(values[3]), link_state_name(history.state));
+    table += text;
     previous = row;
   }
+  return table;
 }
 
 int run_law(const LawOptions& options) {
@@ -221,7 +241,7 @@ int run_law(const LawOptions& options) {
     DriverSetup setup;
     for (const std::string& assignment : options.sets) apply_set(setup, assignment);
     const auto rows = read_history(options.history_file);  // all input checked before any output
-    play_history(setup, rows);
+    std::fputs(play_history(setup, rows, options.history_file).c_str(), stdout);
     std::fflush(stdout);
     return 0;
   } catch (const InputError& e) {

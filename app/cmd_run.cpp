@@ -1,18 +1,25 @@
 // demcrete run [SCENARIO.toml] [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]  (SPEC 7)
 #include <omp.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "io/scenario.hpp"
+#include "output_folder.hpp"
 #include "scenario/default_scenario.hpp"
 #include "scenario/scenarios.hpp"
+
+extern char** environ;
 
 namespace demcrete::app {
 
@@ -29,44 +36,42 @@ struct RunOptions {
   bool keys = false;
 };
 
-bool empty_or_missing(const fs::path& p) {
-  std::error_code ec;
-  return !fs::exists(p, ec) || (fs::is_directory(p, ec) && fs::is_empty(p, ec));
-}
-
-// Never destroys earlier results: an explicit --out must be new or empty; the
-// default out/<name> moves on to out/<name>-2, -3, ... and says so.
-fs::path choose_output_folder(const RunOptions& o, const std::string& name, bool quiet) {
-  if (!o.out.empty()) {
-    if (!empty_or_missing(o.out))
-      throw InputError(o.out, 0,
-                       "output folder exists and is not empty; nothing was written: give a new --out or remove it");
-    return o.out;
-  }
-  const fs::path base = fs::path("out") / name;
-  if (empty_or_missing(base)) return base;
-  for (int k = 2;; ++k) {
-    fs::path candidate = base.string() + "-" + std::to_string(k);
-    if (empty_or_missing(candidate)) {
-      if (!quiet) std::printf("note: %s holds earlier results; writing to %s\n", base.c_str(), candidate.c_str());
-      return candidate;
-    }
-  }
-}
-
 // PNG figures of the main curves (SPEC 7) by tools/plot_results.py, with
 // Debian's python3-matplotlib; a missing Python is a warning, not a failure.
+// No shell: Debian's /usr/bin/python3 (where python3-matplotlib is), else
+// python3 on PATH, started by posix_spawnp with an argument vector, so no byte
+// of a scenario name or folder is ever interpreted.
 void make_plots(const fs::path& out, bool quiet) {
   const char* env = std::getenv("DEMCRETE_TOOLS");
   const fs::path tools = env && *env ? fs::path(env) : fs::path(DEMCRETE_TOOLS_DIR);
-  const fs::path script = tools / "plot_results.py";
+  const std::string script = (tools / "plot_results.py").string();
   std::error_code ec;
-  if (!fs::exists(script, ec) || !fs::exists("/usr/bin/python3", ec)) {
-    if (!quiet) std::fprintf(stderr, "warning: no plots: %s or /usr/bin/python3 not found\n", script.c_str());
+  if (!fs::exists(script, ec)) {
+    if (!quiet) std::fprintf(stderr, "warning: no plots: %s not found\n", script.c_str());
     return;
   }
-  const std::string command = "/usr/bin/python3 '" + script.string() + "' '" + out.string() + "'" + (quiet ? " --quiet" : "");
-  if (std::system(command.c_str()) != 0 && !quiet) std::fprintf(stderr, "warning: plotting failed (%s)\n", command.c_str());
+  // An absolute folder: a name starting with '-' is never taken for an option.
+  const std::string folder = fs::absolute(out, ec).string();
+  const char* python = fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
+  std::vector<std::string> args{python, script, folder};
+  if (quiet) args.push_back("--quiet");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::fflush(stdout);
+  pid_t child = 0;
+  const int spawned = posix_spawnp(&child, python, nullptr, nullptr, argv.data(), environ);
+  if (spawned != 0) {
+    if (!quiet) std::fprintf(stderr, "warning: no plots: cannot start %s: %s\n", python, std::strerror(spawned));
+    return;
+  }
+  int status = 0;
+  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!ok && !quiet)
+    std::fprintf(stderr, "warning: plotting failed (%s %s exited with status %d)\n", python, script.c_str(),
+                 WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
 }
 
 int run(const RunOptions& o) {
@@ -80,23 +85,34 @@ int run(const RunOptions& o) {
                                   : load_scenario_file(o.scenario, o.sets);
     const int threads = o.threads > 0 ? o.threads : scenario.params.simulation.threads;
     if (threads > 0) omp_set_num_threads(threads);
-    const fs::path out = choose_output_folder(o, scenario.params.simulation.name, o.quiet);
-    std::unique_ptr<PreparedRun> prepared = prepare_run(scenario);  // reads every input: may still refuse
-    fs::create_directories(out);
-    RunSettings settings;
-    settings.out_dir = out.string();
-    settings.quiet = o.quiet;
-    settings.progress = !o.quiet && isatty(STDERR_FILENO);
-    if (!o.quiet)
-      std::printf("demcrete: scenario %s (%s), %d threads, results in %s\n", scenario.params.simulation.name.c_str(),
-                  scenario.file.c_str(), omp_get_max_threads(), out.c_str());
-    nlohmann::json summary = prepared->run(settings);
-    std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
-    make_plots(out, o.quiet);
+    // Claimed before any work (packing included); given back if the run is refused.
+    OutputFolder folder = OutputFolder::claim(o.out, scenario.params.simulation.name, o.quiet);
+    const fs::path& out = folder.path();
+    try {
+      std::unique_ptr<PreparedRun> prepared = prepare_run(scenario);  // reads every input: may still refuse
+      RunSettings settings;
+      settings.out_dir = out.string();
+      settings.quiet = o.quiet;
+      settings.progress = !o.quiet && isatty(STDERR_FILENO);
+      if (!o.quiet)
+        std::printf("demcrete: scenario %s (%s), %d threads, results in %s\n",
+                    scenario.params.simulation.name.c_str(), scenario.file.c_str(), omp_get_max_threads(),
+                    out.c_str());
+      nlohmann::json summary = prepared->run(settings);
+      std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+      make_plots(out, o.quiet);
+    } catch (const InputError&) {
+      folder.abandon();  // the folder goes only if we made it and nothing was written
+      throw;
+    }
+    folder.finish();
     return 0;
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s\n", e.formatted().c_str());
     return 2;
+  } catch (const DivergedError& e) {
+    std::fprintf(stderr, "%s\n", e.formatted().c_str());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: internal: %s\n", e.what());
     return 1;

@@ -223,11 +223,15 @@ TEST(Fullard, ScalingLaws) {
   thicker.thickness_m *= 2.0;
   thicker.diameter_m /= 2.0;
   EXPECT_NEAR(fullard_ballistic_limit_m_s(thicker), v0 * std::cbrt(4.0), 1e-12 * v0);
-  // V_p ~ f_c^(1/2) rho_c^(1/6): 4 f_c and 64 rho_c give 2 * 2 = 4.
-  FullardInput stronger = base;
+  // V_p ~ f_c^(1/2) rho_c^(1/6): 4 f_c and 64 rho_c give 2 * 2 = 4 (a light
+  // concrete, so that 64 times its density stays within the density bound).
+  FullardInput light = base;
+  light.density_kg_m3 = 1000.0;
+  const double v_light = fullard_ballistic_limit_m_s(light);
+  FullardInput stronger = light;
   stronger.fc_pa *= 4.0;
   stronger.density_kg_m3 *= 64.0;
-  EXPECT_NEAR(fullard_ballistic_limit_m_s(stronger), 4.0 * v0, 1e-12 * v0);
+  EXPECT_NEAR(fullard_ballistic_limit_m_s(stronger), 4.0 * v_light, 1e-12 * v_light);
 }
 
 TEST(Fullard, InverseRoundTrip) {
@@ -282,7 +286,7 @@ TEST(LiChen, RejectsBadInput) {
     li_chen_penetration(li_chen_case(-1.0, 90.0, 0.2));
     ADD_FAILURE() << "no InputError for a negative mass";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("positive"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(0, 1e+06]"), std::string::npos) << e.what();
   }
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/input_bounds.hpp"
 #include "io/particles_csv.hpp"
 
 namespace demcrete {
@@ -48,11 +49,12 @@ class ParticlesCsvTest : public ::testing::Test {
 
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
-// A random finite double over the whole range: random sign, exponent and mantissa.
-double random_double(std::mt19937_64& rng) {
+// A random double with random sign, exponent and mantissa, of magnitude in
+// [lo, hi] (or 0 < |x| <= hi when lo = 0): the reader's bounds (io/input_bounds.hpp).
+double random_double(std::mt19937_64& rng, double lo, double hi) {
   while (true) {
     const double x = std::bit_cast<double>(rng());
-    if (std::isfinite(x)) return x;
+    if (std::fabs(x) >= lo && std::fabs(x) <= hi) return x;
   }
 }
 
@@ -65,18 +67,17 @@ TEST_F(ParticlesCsvTest, WriteThenReadIsBitExact) {
   std::vector<std::uint8_t> fixed(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < 3; ++k) {
-      x[i][k] = random_double(rng);
-      v[i][k] = random_double(rng);
+      x[i][k] = random_double(rng, 0.0, bounds::kMaxCoordinate_m);
+      v[i][k] = random_double(rng, 0.0, bounds::kMaxSpeed_m_s);
     }
-    r[i] = std::fabs(random_double(rng));
-    if (r[i] == 0.0) r[i] = 1.0;
+    r[i] = std::fabs(random_double(rng, bounds::kMinRadius_m, bounds::kMaxRadius_m));
     m[i] = i % 3 == 0 ? Material::Steel : Material::Concrete;
     fixed[i] = i % 5 == 0 ? 1 : 0;
   }
-  // Values at the edges of the format.
-  x[0] = Vec3(-0.0, std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max());
-  v[0] = Vec3(std::numeric_limits<double>::lowest(), std::numeric_limits<double>::min(), 0.1);
-  r[0] = std::numeric_limits<double>::denorm_min();
+  // Values at the edges of the format and of the bounds.
+  x[0] = Vec3(-0.0, std::numeric_limits<double>::denorm_min(), bounds::kMaxCoordinate_m);
+  v[0] = Vec3(-bounds::kMaxSpeed_m_s, std::numeric_limits<double>::min(), 0.1);
+  r[0] = bounds::kMinRadius_m;
   x[1] = Vec3(1.0 / 3.0, 0.1 + 0.2, -1e-300);
   r[1] = 0.005;
 
@@ -189,8 +190,14 @@ TEST_F(ParticlesCsvTest, RejectsEachBadFileAtItsLine) {
       {"two signs", head + "0,0,0,0.01,+-1,0,0,concrete,0\n", 4, "column 'vx': expected a number"},
       {"hex", head + "0,0,0,0.01,0,0,0x1p3,concrete,0\n", 4, "column 'vz': expected a number"},
       {"too large", head + "1e400,0,0,0.01,0,0,0,concrete,0\n", 4, "within double range"},
-      {"zero radius", head + "0,0,0,0,0,0,0,concrete,0\n", 4, "column 'radius': expected a number > 0"},
-      {"negative radius", head + "0,0,0,-0.01,0,0,0,concrete,0\n", 4, "column 'radius': expected a number > 0"},
+      {"zero radius", head + "0,0,0,0,0,0,0,concrete,0\n", 4, "column 'radius': '0' is out of range; expected a number in [1e-06, 1] m"},
+      {"negative radius", head + "0,0,0,-0.01,0,0,0,concrete,0\n", 4, "column 'radius': '-0.01' is out of range"},
+      {"tiny radius", head + "0,0,0,1e-300,0,0,0,concrete,0\n", 4, "column 'radius': '1e-300' is out of range"},
+      {"huge radius", head + "0,0,0,1e300,0,0,0,concrete,0\n", 4, "column 'radius': '1e300' is out of range"},
+      {"far away", head + "0,-1e308,0,0.01,0,0,0,concrete,0\n", 4, "column 'y': '-1e308' is out of range; expected a number in [-1000, 1000] m"},
+      {"too fast", head + "0,0,0,0.01,0,0,1e300,concrete,0\n", 4, "column 'vz': '1e300' is out of range; expected a number in [-10000, 10000] m/s"},
+      {"same position", head + "1,0,0,0.01,0,0,0,concrete,0\n0,0,0,0.02,1,0,0,steel,0\n", 5,
+       "same position as the DE of line 3"},
       {"material", head + "0,0,0,0.01,0,0,0,wood,0\n", 4, "column 'material': expected concrete or steel"},
       {"material 2", head + "0,0,0,0.01,0,0,0,2,0\n", 4, "column 'material'"},
       {"fixed 2", head + "0,0,0,0.01,0,0,0,steel,2\n", 4, "column 'fixed': expected 0 or 1, got '2'"},

@@ -117,7 +117,7 @@ TEST_F(ScenarioTest, ReadsEveryTypeOfValue) {
       "young_pa = 35e9\n"
       "interaction_range = 1\n"
       "[missile]\n"
-      "nose = \"ogive\"\n"
+      "nose = \"hemispherical\"\n"
       "[slab]\n"
       "size_m = [2, 3, 0.8]\n"
       "[[walls]]\n"
@@ -138,7 +138,7 @@ TEST_F(ScenarioTest, ReadsEveryTypeOfValue) {
   EXPECT_EQ(p.concrete.law, ConcreteLaw::Brittle);
   EXPECT_EQ(p.concrete.young_pa, 35e9);
   EXPECT_EQ(p.concrete.interaction_range, 1.0);
-  EXPECT_EQ(p.missile.nose, NoseShape::Ogive);
+  EXPECT_EQ(p.missile.nose, NoseShape::Hemispherical);
   EXPECT_EQ(p.slab.size_m, (std::array<double, 3>{2, 3, 0.8}));
   ASSERT_EQ(p.walls.size(), 2u);
   EXPECT_EQ(p.walls[0].point_m, Vec3(0, 0, 1));
@@ -191,7 +191,7 @@ TEST_F(ScenarioTest, WrongTypesNameTheKeyAndTheExpectedType) {
   expect_input_error([&] { load(head + "gravity = [0,\n  \"down\",\n  0]\n"); }, path, 4,
                      {"simulation.gravity: expected an array of 3 finite numbers, element 1 is string"});
   expect_input_error([&] { load(head + "[missile]\nnose = 1\n"); }, path, 4,
-                     {"missile.nose: expected one of \"flat\", \"hemispherical\", \"ogive\""});
+                     {"missile.nose: expected one of \"flat\", \"hemispherical\", got integer 1"});
 }
 
 struct RangeCase {
@@ -200,37 +200,48 @@ struct RangeCase {
 
 TEST_F(ScenarioTest, OutOfRangeValuesAreRejectedAtTheirLine) {
   const std::vector<RangeCase> cases = {
-      {"concrete", "softening", "0", "> 0"},
-      {"concrete", "zeta1", "-1", "> 0"},
-      {"concrete", "zeta2", "0", "> 0"},
-      {"concrete", "tension_ratio", "0", "> 0"},
-      {"concrete", "interaction_range", "0.99", ">= 1"},
-      {"concrete", "density_kg_m3", "0", "> 0"},
-      {"concrete", "young_pa", "-30e9", "> 0"},
+      {"concrete", "softening", "0", "(0, 1e+06]"},
+      {"concrete", "zeta1", "-1", "(0, 1e+06]"},
+      {"concrete", "zeta1", "1e300", "(0, 1e+06]"},
+      {"concrete", "zeta2", "0", "(0, 1e+06]"},
+      {"concrete", "tension_ratio", "0", "(0, 1e+06]"},
+      {"concrete", "interaction_range", "0.99", "[1, 10]"},
+      {"concrete", "density_kg_m3", "0", "[1, 1e+05]"},
+      {"concrete", "density_kg_m3", "1e-300", "[1, 1e+05]"},
+      {"concrete", "young_pa", "-30e9", "[1000, 1e+13]"},
+      {"concrete", "young_pa", "1e300", "[1000, 1e+13]"},
       {"concrete", "friction_deg", "90", "[0, 90)"},
       {"concrete", "friction_deg", "-1", "[0, 90)"},
       {"concrete", "law", "\"plastic\"", "\"hardening\", \"brittle\""},
       {"concrete", "young_pa", "nan", "finite"},
       {"concrete", "young_pa", "inf", "finite"},
-      {"steel", "young_pa", "0", "> 0"},
-      {"steel", "density_kg_m3", "-7850", "> 0"},
-      {"missile", "mass_kg", "0", "> 0"},
-      {"missile", "diameter_m", "0", "> 0"},
+      {"steel", "young_pa", "0", "[1000, 1e+13]"},
+      {"steel", "density_kg_m3", "-7850", "[1, 1e+05]"},
+      {"missile", "mass_kg", "0", "(0, 1e+06]"},
+      {"missile", "diameter_m", "0", "(0, 1000]"},
+      {"missile", "velocity_m_s", "1e300", "[0, 10000]"},
       {"missile", "friction_deg", "95", "[0, 90)"},
-      {"missile", "nose", "\"cone\"", "\"flat\", \"hemispherical\", \"ogive\""},
-      {"packing", "r_min_m", "0", "> 0"},
-      {"packing", "r_max_m", "-0.02", "> 0"},
-      {"slab", "size_m", "[1.46, 0, 0.2]", "3 numbers > 0"},
-      {"link", "r1_m", "0", "> 0"},
+      {"missile", "nose", "\"cone\"", "\"flat\", \"hemispherical\""},
+      {"missile", "nose", "\"ogive\"", "\"flat\", \"hemispherical\""},  // no contact surface for it
+      {"packing", "r_min_m", "0", "[1e-06, 1]"},
+      {"packing", "r_max_m", "-0.02", "[1e-06, 1]"},
+      {"packing", "r_max_m", "1e300", "[1e-06, 1]"},
+      {"slab", "size_m", "[1.46, 0, 0.2]", "3 numbers (0, 1000]"},
+      {"link", "r1_m", "0", "[1e-06, 1]"},
       {"simulation", "damping", "1", "[0, 1)"},
       {"simulation", "damping", "-0.1", "[0, 1)"},
       {"simulation", "dt_safety", "0", "(0, 1]"},
       {"simulation", "dt_safety", "1.5", "(0, 1]"},
-      {"simulation", "steps", "-1", ">= 0"},
-      {"simulation", "duration_s", "-0.01", ">= 0"},
+      {"simulation", "steps", "-1", "[1, 10000000000]"},
+      {"simulation", "steps", "0", "[1, 10000000000]"},
+      {"simulation", "steps", "1e18", "[1, 10000000000]"},
+      {"simulation", "duration_s", "-0.01", "(0, 1000]"},
+      {"simulation", "duration_s", "0", "(0, 1000]"},
+      {"simulation", "duration_s", "1e20", "(0, 1000]"},
       {"simulation", "threads", "-2", "[0,"},
       {"simulation", "gravity", "[0, nan, 0]", "finite"},
-      {"simulation", "name", "\"\"", "non-empty"},
+      {"simulation", "gravity", "[0, 0, -1e300]", "[-10000, 10000]"},
+      {"simulation", "name", "\"\"", "plain file name"},
   };
   const std::string path = (dir_ / "case.toml").string();
   for (const auto& c : cases) {
@@ -244,7 +255,7 @@ TEST_F(ScenarioTest, OutOfRangeValuesAreRejectedAtTheirLine) {
   expect_input_error([&] { load("[simulation]\ntype = \"free\"\n[particles]\nfile = 3\n"); }, path, 4,
                      {"particles.file: expected a string"});
   expect_input_error([&] { load("[simulation]\ntype = \"impacts\"\n"); }, path, 2,
-                     {"simulation.type: expected one of \"free\", \"impact\", \"uniaxial\", \"hydrostatic\", \"sweep\""});
+                     {"simulation.type: expected one of \"free\", \"impact\", \"uniaxial\", \"hydrostatic\", got"});
   expect_input_error([&] { load("[simulation]\ntype = \"impact\"\n[[walls]]\nnormal = [0, 0, 0]\n"); }, path, 4,
                      {"walls.0.normal: ", "not a direction", "not all zero"});
   expect_input_error([&] { load("[simulation]\ntype = \"impact\"\n[[walls]]\n[[walls]]\nfriction_deg = 90\n"); }, path,
@@ -265,14 +276,14 @@ TEST_F(ScenarioTest, CrossChecks) {
 
 TEST_F(ScenarioTest, SetOverridesTheFile) {
   const Scenario s = load("[simulation]\ntype = \"impact\"\nduration_s = 0.011\ngravity = [0, 0, -1]\n",
-                          {"simulation.gravity=[0,0,-9.81]", "concrete.law=brittle", "missile.nose=\"ogive\"",
+                          {"simulation.gravity=[0,0,-9.81]", "concrete.law=brittle", "missile.nose=\"hemispherical\"",
                            "missile.velocity_m_s=500", "simulation.cohesive=true", "concrete.young_pa = 32e9",
                            "simulation.name=run-2", "simulation.type=uniaxial", "simulation.steps=10",
                            "simulation.threads=4", "missile.mass_kg=100"});
   const Params& p = s.params;
   EXPECT_EQ(p.simulation.gravity, Vec3(0, 0, -9.81));
   EXPECT_EQ(p.concrete.law, ConcreteLaw::Brittle);
-  EXPECT_EQ(p.missile.nose, NoseShape::Ogive);
+  EXPECT_EQ(p.missile.nose, NoseShape::Hemispherical);
   EXPECT_EQ(p.missile.velocity_m_s, 500.0);
   EXPECT_EQ(p.missile.mass_kg, 100.0);  // an integer for a float key
   EXPECT_TRUE(p.simulation.cohesive);
@@ -326,15 +337,15 @@ TEST_F(ScenarioTest, ApplySetAlone) {
   apply_set(p, "link.d_init_m = 0.035");
   apply_set(p, "simulation.duration_s=0.5");
   apply_set(p, "simulation.steps=7");  // replaces duration_s
-  apply_set(p, "simulation.name=\"quoted name\"");
+  apply_set(p, "simulation.name=\"quoted.name\"");
   apply_set(p, "particles.file=blocks/a b.csv");
   EXPECT_EQ(p.link.r1_m, 0.02);
   EXPECT_EQ(p.link.d_init_m, 0.035);
   EXPECT_EQ(p.simulation.steps, 7);
   EXPECT_EQ(p.simulation.duration_s, 0.0);
-  EXPECT_EQ(p.simulation.name, "quoted name");
+  EXPECT_EQ(p.simulation.name, "quoted.name");
   EXPECT_EQ(p.particles.file, "blocks/a b.csv");
-  expect_input_error([&] { apply_set(p, "link.r2_m=-1"); }, "--set", 0, {"link.r2_m: ", "> 0"});
+  expect_input_error([&] { apply_set(p, "link.r2_m=-1"); }, "--set", 0, {"link.r2_m: ", "[1e-06, 1]"});
   EXPECT_EQ(p.link.r2_m, 0.01);  // a rejected value leaves the parameter alone
 }
 
@@ -348,14 +359,16 @@ TEST_F(ScenarioTest, ParticleFileIsResolvedAgainstTheScenarioDirectory) {
   EXPECT_EQ(fs::path(s.params.particles.file), (dir_ / "sub" / "block.csv").lexically_normal());
   EXPECT_EQ(s.params.simulation.name, "free");
 
-  const std::string up = write("sub/up.toml", "[particles]\nfile = \"../data/other.csv\"\n");
+  const std::string up = write("sub/up.toml", "[simulation]\nsteps = 3\n[particles]\nfile = \"../data/other.csv\"\n");
   EXPECT_EQ(fs::path(load_scenario_file(up, {}).params.particles.file), (dir_ / "data" / "other.csv").lexically_normal());
 
-  const std::string absolute = write("sub/abs.toml", "[particles]\nfile = \"" + (dir_ / "data/other.csv").string() + "\"\n");
+  const std::string absolute =
+      write("sub/abs.toml", "[simulation]\nsteps = 3\n[particles]\nfile = \"" + (dir_ / "data/other.csv").string() + "\"\n");
   EXPECT_EQ(load_scenario_file(absolute, {}).params.particles.file, (dir_ / "data/other.csv").string());
 
   // An embedded scenario resolves against the directory it is given.
-  const Scenario e = load_scenario_text("[particles]\nfile = \"block.csv\"\n", "blocky", (dir_ / "sub").string(), {});
+  const Scenario e =
+      load_scenario_text("[simulation]\nsteps = 3\n[particles]\nfile = \"block.csv\"\n", "blocky", (dir_ / "sub").string(), {});
   EXPECT_EQ(e.file, "<embedded:blocky>");
   EXPECT_EQ(e.params.simulation.name, "blocky");
   EXPECT_EQ(fs::path(e.params.particles.file), (dir_ / "sub" / "block.csv").lexically_normal());
@@ -383,6 +396,22 @@ TEST_F(ScenarioTest, FreeScenarioNeedsAnExistingParticleFile) {
   fs::create_directories(dir_ / "adir");
   const std::string directory = write("d.toml", "[particles]\nfile = \"adir\"\n");
   expect_input_error([&] { load_scenario_file(directory, {}); }, directory, 2, {"not a regular file"});
+}
+
+// simulation.name becomes out/<name>: a plain file name, from the file or --set.
+TEST_F(ScenarioTest, NamesArePlainFileNames) {
+  EXPECT_EQ(load("[simulation]\ntype = \"impact\"\nname = \"run-1.a_b\"\n").params.simulation.name, "run-1.a_b");
+  for (const std::string& bad : std::vector<std::string>{"../../escape", "a/b", ".hidden", "x'; touch y; echo '", "a b", "",
+                                std::string(101, 'a'), std::string("a\0b", 3)}) {
+    SCOPED_TRACE(bad);
+    expect_input_error([&] { load("[simulation]\ntype = \"impact\"\n", {"simulation.name=" + bad}); }, "--set",
+                       0, {"simulation.name", "plain file name"});
+  }
+  expect_input_error([&] { load("[simulation]\ntype = \"impact\"\n\nname = \"../x\"\n"); },
+                     (dir_ / "case.toml").string(), 4, {"simulation.name"});
+  // A stem that is not a plain name gives one: other bytes become '_'.
+  const std::string path = write(".my run's.toml", "[simulation]\ntype = \"impact\"\n");
+  EXPECT_EQ(load_scenario_file(path, {}).params.simulation.name, "_my_run_s");
 }
 
 TEST_F(ScenarioTest, MissingScenarioFile) {
@@ -419,6 +448,7 @@ TEST_F(ScenarioTest, DescribeParametersListsEveryKeyWithAParsableDefault) {
     if (key.rfind("walls.N.", 0) == 0) key.replace(6, 1, "0");
     SCOPED_TRACE(line);
     if (key == "simulation.name") continue;  // default "" means "the file's stem"
+    if (value == "none") continue;            // steps, duration_s: not given by default
     EXPECT_NO_THROW(apply_set(p, key + "=" + value));
   }
   for (const char* key : {"concrete.young_pa", "concrete.interaction_range", "steel.hardening_ratio", "missile.crh",

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/error.hpp"
+#include "io/input_bounds.hpp"
 
 namespace demcrete {
 namespace {
@@ -16,51 +17,52 @@ std::string format_value(double value) {
   return text;
 }
 
-// Values are named after the CLI option that sets them (SPEC 7), line 0.
-void require_positive(double value, const char* option, const char* what, const char* unit) {
-  if (!(value > 0.0) || !std::isfinite(value)) {
+// Values are named after the CLI option that sets them (SPEC 7), line 0. The
+// upper bounds are those of a scenario (io/input_bounds.hpp).
+void require_positive(double value, const char* option, const char* what, const char* unit, double hi) {
+  if (!(value > 0.0) || !(value <= hi)) {
     throw InputError(std::string("--") + option, 0,
-                     std::string(what) + " must be a positive finite number (in " + unit +
+                     std::string(what) + " must be a number in (0, " + format_value(hi) + "] (in " + unit +
                          "), got " + format_value(value));
   }
 }
 
 void require_non_negative(double value, const char* option, const char* what,
-                          const char* unit) {
-  if (!(value >= 0.0) || !std::isfinite(value)) {
+                          const char* unit, double hi) {
+  if (!(value >= 0.0) || !(value <= hi)) {
     throw InputError(std::string("--") + option, 0,
-                     std::string(what) + " must be a finite number >= 0 (in " + unit +
+                     std::string(what) + " must be a number in [0, " + format_value(hi) + "] (in " + unit +
                          "), got " + format_value(value));
   }
 }
 
 void require_ogive_crh(double crh) {
-  if (!(crh >= 0.5) || !std::isfinite(crh)) {
+  if (!(crh >= 0.5) || !(crh <= bounds::kMaxFactor)) {
     throw InputError("--crh", 0,
-                     "ogive calibre-radius-head must be a finite number >= 0.5 (0.5 is a "
-                     "hemisphere), got " + format_value(crh));
+                     "ogive calibre-radius-head must be a number in [0.5, " + format_value(bounds::kMaxFactor) +
+                         "] (0.5 is a hemisphere), got " + format_value(crh));
   }
 }
 
 void validate(const LiChenInput& in) {
-  require_positive(in.mass_kg, "mass_kg", "missile mass", "kg");
-  require_positive(in.velocity_m_s, "velocity_m_s", "striking velocity", "m/s");
-  require_positive(in.diameter_m, "diameter_m", "missile diameter", "m");
-  require_positive(in.fc_pa, "fc_pa", "concrete compressive strength", "Pa");
-  require_positive(in.density_kg_m3, "density_kg_m3", "concrete density", "kg/m^3");
+  require_positive(in.mass_kg, "mass_kg", "missile mass", "kg", bounds::kMaxMass_kg);
+  require_positive(in.velocity_m_s, "velocity_m_s", "striking velocity", "m/s", bounds::kMaxSpeed_m_s);
+  require_positive(in.diameter_m, "diameter_m", "missile diameter", "m", bounds::kMaxLength_m);
+  require_positive(in.fc_pa, "fc_pa", "concrete compressive strength", "Pa", bounds::kMaxModulus_pa);
+  require_positive(in.density_kg_m3, "density_kg_m3", "concrete density", "kg/m^3", bounds::kMaxDensity_kg_m3);
   if (in.nose == NoseShape::Ogive) require_ogive_crh(in.crh);
   if (in.nose_length_m) {
-    require_non_negative(*in.nose_length_m, "nose_length_m", "nose length", "m");
+    require_non_negative(*in.nose_length_m, "nose_length_m", "nose length", "m", bounds::kMaxLength_m);
   }
 }
 
 void validate_target(const FullardInput& in) {
-  require_positive(in.diameter_m, "diameter_m", "missile diameter", "m");
-  require_positive(in.thickness_m, "thickness_m", "slab thickness", "m");
-  require_positive(in.fc_pa, "fc_pa", "concrete compressive strength", "Pa");
-  require_positive(in.density_kg_m3, "density_kg_m3", "concrete density", "kg/m^3");
+  require_positive(in.diameter_m, "diameter_m", "missile diameter", "m", bounds::kMaxLength_m);
+  require_positive(in.thickness_m, "thickness_m", "slab thickness", "m", bounds::kMaxLength_m);
+  require_positive(in.fc_pa, "fc_pa", "concrete compressive strength", "Pa", bounds::kMaxModulus_pa);
+  require_positive(in.density_kg_m3, "density_kg_m3", "concrete density", "kg/m^3", bounds::kMaxDensity_kg_m3);
   require_non_negative(in.reinforcement_pct, "reinforcement_pct",
-                       "reinforcement ratio (% each way each face)", "%");
+                       "reinforcement ratio (% each way each face)", "%", 100.0);
 }
 
 // 1.3 rho_c^(1/6) f_c^(1/2) (r + 0.3)^(1/2): V_p = C (d H0^2 / M)^(2/3), SPEC 8.
@@ -137,14 +139,14 @@ LiChenResult li_chen_penetration(const LiChenInput& in) {
 }
 
 double fullard_ballistic_limit_m_s(const FullardInput& in) {
-  require_positive(in.mass_kg, "mass_kg", "missile mass", "kg");
+  require_positive(in.mass_kg, "mass_kg", "missile mass", "kg", bounds::kMaxMass_kg);
   validate_target(in);
   const double scaled = in.diameter_m * in.thickness_m * in.thickness_m / in.mass_kg;
   return fullard_coefficient(in) * std::pow(scaled, 2.0 / 3.0);
 }
 
 double fullard_mass_at_ballistic_limit_kg(const FullardInput& in, double velocity_m_s) {
-  require_positive(velocity_m_s, "velocity_m_s", "ballistic limit velocity", "m/s");
+  require_positive(velocity_m_s, "velocity_m_s", "ballistic limit velocity", "m/s", bounds::kMaxSpeed_m_s);
   validate_target(in);
   return in.diameter_m * in.thickness_m * in.thickness_m *
          std::pow(fullard_coefficient(in) / velocity_m_s, 1.5);

@@ -1,5 +1,7 @@
 #include "contact/neighbour_search.hpp"
 
+#include "core/error.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -35,6 +37,10 @@ void build_grid(const std::vector<Vec3>& position, double cell_edge, Grid& g) {
     lo = lo.cwiseMin(x);
     hi = hi.cwiseMax(x);
   }
+  // A NaN or infinite position (a diverged run) has no cell: stop here rather
+  // than loop below for ever; the run loop reports the DE.
+  if (!(hi - lo).allFinite() && n > 0)
+    throw DivergedError("a DE position is not finite (neighbour search)");
   // Keep the number of cells O(N) even when a few DEs fly far away: grow the
   // cell edge (correctness only needs edge >= range).
   double cell = cell_edge;

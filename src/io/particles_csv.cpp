@@ -3,6 +3,7 @@
 // fraction of a second; every bad input is an InputError naming the line.
 #include "io/particles_csv.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cerrno>
@@ -16,6 +17,7 @@
 #include <system_error>
 
 #include "core/error.hpp"
+#include "io/input_bounds.hpp"
 
 namespace demcrete {
 namespace {
@@ -77,6 +79,7 @@ class Reader {
         continue;
       }
       particles.push_back(read_row(line, line_number));
+      lines_.push_back(line_number);
     }
     if (!have_header)
       throw InputError(path_, line_number == 0 ? 1 : line_number,
@@ -85,6 +88,7 @@ class Reader {
     if (particles.empty())
       throw InputError(path_, header_line,
                        "no particles: no rows after the header; expected at least one row");
+    refuse_coincident(particles);
     return particles;
   }
 
@@ -172,12 +176,15 @@ class Reader {
     ParticleRecord p{};
     p.position = Vec3(number(by_column, kX, line_number), number(by_column, kY, line_number),
                       number(by_column, kZ, line_number));
+    for (Column c : {kX, kY, kZ})
+      within(p.position[c], -bounds::kMaxCoordinate_m, bounds::kMaxCoordinate_m, by_column, c, "m", line_number);
     p.radius = number(by_column, kRadius, line_number);
-    if (!(p.radius > 0.0))
-      throw InputError(path_, line_number,
-                       "column 'radius': expected a number > 0 (m), got " + shown(by_column[kRadius]));
+    within(p.radius, bounds::kMinRadius_m, bounds::kMaxRadius_m, by_column, kRadius, "m", line_number);
     p.velocity = Vec3(number(by_column, kVx, line_number), number(by_column, kVy, line_number),
                       number(by_column, kVz, line_number));
+    for (Column c : {kVx, kVy, kVz})
+      within(p.velocity[c - kVx], -bounds::kMaxSpeed_m_s, bounds::kMaxSpeed_m_s, by_column, c, "m/s",
+             line_number);
 
     const std::string_view material = by_column[kMaterial];
     if (material == "concrete" || material == "0") {
@@ -194,6 +201,38 @@ class Reader {
       throw InputError(path_, line_number, "column 'fixed': expected 0 or 1, got " + shown(fixed));
     p.fixed = fixed == "1";
     return p;
+  }
+
+  // Two DEs at the same position have no contact normal (0/0): refused, at the
+  // later of the two lines. A sort of the positions, O(N log N).
+  void refuse_coincident(const std::vector<ParticleRecord>& particles) const {
+    std::vector<std::size_t> order(particles.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    const auto key = [&](std::size_t i) {
+      const Vec3& x = particles[i].position;
+      return std::array<double, 3>{x.x(), x.y(), x.z()};
+    };
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return key(a) != key(b) ? key(a) < key(b) : a < b;
+    });
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      if (key(order[k - 1]) != key(order[k])) continue;
+      const std::size_t first = std::min(order[k - 1], order[k]), second = std::max(order[k - 1], order[k]);
+      throw InputError(path_, lines_[second],
+                       "this DE is at the same position as the DE of line " + std::to_string(lines_[first]) +
+                           "; expected distinct positions (two DEs at one point have no contact normal)");
+    }
+  }
+
+  // The physical bounds of io/input_bounds.hpp.
+  void within(double value, double lo, double hi, const std::array<std::string_view, kColumnCount>& by_column,
+              Column column, const char* unit, long line_number) const {
+    if (value >= lo && value <= hi) return;
+    char range[96];
+    std::snprintf(range, sizeof range, "[%g, %g] %s", lo, hi, unit);
+    throw InputError(path_, line_number,
+                     "column '" + std::string(kColumnNames[column]) + "': " + shown(by_column[column]) +
+                         " is out of range; expected a number in " + range);
   }
 
   double number(const std::array<std::string_view, kColumnCount>& by_column, Column column,
@@ -221,6 +260,7 @@ class Reader {
   std::size_t end_ = 0;
   bool at_end_ = false;
   std::array<Column, kColumnCount> column_of_field_{};
+  std::vector<long> lines_;  // the line of each particle read
 };
 
 // Buffered writer of the CSV text; flushes in large blocks.

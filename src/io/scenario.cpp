@@ -20,6 +20,7 @@
 #include <utility>
 
 #include "core/error.hpp"
+#include "io/input_bounds.hpp"
 
 namespace demcrete {
 namespace {
@@ -109,7 +110,23 @@ Interval non_negative() { return {0.0, kInf, false, false}; }
 Interval at_least(double lo) { return {lo, kInf, false, false}; }
 Interval closed_open(double lo, double hi) { return {lo, hi, false, true}; }
 Interval open_closed(double lo, double hi) { return {lo, hi, true, false}; }
+Interval closed(double lo, double hi) { return {lo, hi, false, false}; }
 Interval angle_deg() { return closed_open(0.0, 90.0); }  // friction angles
+
+// The physical bounds (io/input_bounds.hpp), as intervals.
+namespace B = bounds;
+Interval coordinate() { return closed(-B::kMaxCoordinate_m, B::kMaxCoordinate_m); }
+Interval length() { return open_closed(0.0, B::kMaxLength_m); }
+Interval length_or_zero() { return closed(0.0, B::kMaxLength_m); }
+Interval radius() { return closed(B::kMinRadius_m, B::kMaxRadius_m); }
+Interval speed_component() { return closed(-B::kMaxSpeed_m_s, B::kMaxSpeed_m_s); }
+Interval density() { return closed(B::kMinDensity_kg_m3, B::kMaxDensity_kg_m3); }
+Interval modulus() { return closed(B::kMinModulus_pa, B::kMaxModulus_pa); }
+Interval stress() { return open_closed(0.0, B::kMaxModulus_pa); }
+Interval stress_or_zero() { return closed(0.0, B::kMaxModulus_pa); }
+Interval factor() { return open_closed(0.0, B::kMaxFactor); }
+Interval factor_or_zero() { return closed(0.0, B::kMaxFactor); }
+Interval strain() { return open_closed(0.0, 1.0); }
 
 enum class Kind { Real, Integer, Boolean, Text, Vector, Choice };
 
@@ -258,6 +275,25 @@ Rule<typename F::Target> vector(std::string key, F at, Interval component, Direc
   return rule;
 }
 
+// A name that becomes a folder (out/<name>): a plain file name, nothing a
+// shell or a path could read (no '/', no "..", no quote, no control byte).
+template <class F>
+Rule<typename F::Target> plain_name(std::string key, F at) {
+  Rule<typename F::Target> rule{std::move(key), Kind::Text,
+                                "1-" + std::to_string(bounds::kMaxNameLength) +
+                                    " letters, digits, '.', '_', '-', not starting with '.' "
+                                    "(default: the scenario file's stem)",
+                                {}, {}, {}};
+  rule.store = [at](typename F::Target& t, const Value& v) {
+    if (!bounds::is_plain_name(v.text))
+      throw BadValue{"expected a plain file name (1-" + std::to_string(bounds::kMaxNameLength) +
+                     " letters, digits, '.', '_', '-', not starting with '.'), got " + in_quotes(v.text)};
+    at(t) = v.text;
+  };
+  rule.show = [at](const typename F::Target& t) { return in_quotes(at(t)); };
+  return rule;
+}
+
 template <class F>
 Rule<typename F::Target> choice(std::string key, F at,
                                 std::vector<std::pair<std::string, typename F::Type>> options) {
@@ -295,104 +331,97 @@ const std::vector<Rule<Params>>& param_rules() {
 
     r.push_back(choice("simulation.type", field(&P::simulation, &Sim::type),
                        {{"free", "free"}, {"impact", "impact"}, {"uniaxial", "uniaxial"},
-                        {"hydrostatic", "hydrostatic"}, {"sweep", "sweep"}}));
-    r.push_back(text("simulation.name", field(&P::simulation, &Sim::name), Emptiness::Refused,
-                     "non-empty (default: the scenario file's stem)"));
-    r.push_back(real("simulation.duration_s", field(&P::simulation, &Sim::duration_s), non_negative()));
-    r.push_back(integer("simulation.steps", field(&P::simulation, &Sim::steps), 0, kAny));
+                        {"hydrostatic", "hydrostatic"}}));
+    r.push_back(plain_name("simulation.name", field(&P::simulation, &Sim::name)));
+    r.push_back(real("simulation.duration_s", field(&P::simulation, &Sim::duration_s), open_closed(0.0, B::kMaxDuration_s)));
+    r.push_back(integer("simulation.steps", field(&P::simulation, &Sim::steps), 1, B::kMaxSteps));
     r.push_back(real("simulation.damping", field(&P::simulation, &Sim::damping), closed_open(0.0, 1.0)));
     r.push_back(real("simulation.dt_safety", field(&P::simulation, &Sim::dt_safety), open_closed(0.0, 1.0)));
-    r.push_back(vector("simulation.gravity", field(&P::simulation, &Sim::gravity), any_number(),
-                       Direction::Any));
+    r.push_back(vector("simulation.gravity", field(&P::simulation, &Sim::gravity), closed(-B::kMaxGravity_m_s2, B::kMaxGravity_m_s2), Direction::Any));
     r.push_back(integer("simulation.seed", field(&P::simulation, &Sim::seed), kAnyBelow, kAny));
     r.push_back(integer("simulation.threads", field(&P::simulation, &Sim::threads), 0, 65536));
     r.push_back(boolean("simulation.cohesive", field(&P::simulation, &Sim::cohesive)));
-    r.push_back(integer("simulation.series_every", field(&P::simulation, &Sim::series_every), 0, kAny));
-    r.push_back(integer("simulation.vtk_every", field(&P::simulation, &Sim::vtk_every), kAnyBelow, kAny));
-    r.push_back(real("simulation.skin_m", field(&P::simulation, &Sim::skin_m), non_negative()));
+    r.push_back(integer("simulation.series_every", field(&P::simulation, &Sim::series_every), 0, B::kMaxSteps));
+    r.push_back(integer("simulation.vtk_every", field(&P::simulation, &Sim::vtk_every), -1, B::kMaxSteps));
+    r.push_back(real("simulation.skin_m", field(&P::simulation, &Sim::skin_m), closed(0.0, B::kMaxRadius_m)));
 
     r.push_back(choice("concrete.law", field(&P::concrete, &Con::law),
                        {{"hardening", ConcreteLaw::Hardening}, {"brittle", ConcreteLaw::Brittle}}));
-    r.push_back(real("concrete.density_kg_m3", field(&P::concrete, &Con::density_kg_m3), positive()));
-    r.push_back(real("concrete.young_pa", field(&P::concrete, &Con::young_pa), positive()));
-    r.push_back(real("concrete.ks_over_kn", field(&P::concrete, &Con::ks_over_kn), non_negative()));
-    r.push_back(real("concrete.cohesion_pa", field(&P::concrete, &Con::cohesion_pa), non_negative()));
+    r.push_back(real("concrete.density_kg_m3", field(&P::concrete, &Con::density_kg_m3), density()));
+    r.push_back(real("concrete.young_pa", field(&P::concrete, &Con::young_pa), modulus()));
+    r.push_back(real("concrete.ks_over_kn", field(&P::concrete, &Con::ks_over_kn), factor_or_zero()));
+    r.push_back(real("concrete.cohesion_pa", field(&P::concrete, &Con::cohesion_pa), stress_or_zero()));
     r.push_back(real("concrete.friction_deg", field(&P::concrete, &Con::friction_deg), angle_deg()));
-    r.push_back(real("concrete.softening", field(&P::concrete, &Con::softening), positive()));
-    r.push_back(real("concrete.tension_ratio", field(&P::concrete, &Con::tension_ratio), positive()));
-    r.push_back(real("concrete.zeta1", field(&P::concrete, &Con::zeta1), positive()));
-    r.push_back(real("concrete.zeta2", field(&P::concrete, &Con::zeta2), positive()));
-    r.push_back(real("concrete.sigma_c1_pa", field(&P::concrete, &Con::sigma_c1_pa), positive()));
-    r.push_back(real("concrete.eps_c2", field(&P::concrete, &Con::eps_c2), positive()));
-    r.push_back(real("concrete.unload_ratio", field(&P::concrete, &Con::unload_ratio), positive()));
-    r.push_back(real("concrete.rolling_stiffness", field(&P::concrete, &Con::rolling_stiffness),
-                     non_negative()));
-    r.push_back(real("concrete.moment_limit", field(&P::concrete, &Con::moment_limit), non_negative()));
-    r.push_back(real("concrete.interaction_range", field(&P::concrete, &Con::interaction_range),
-                     at_least(1.0)));
+    r.push_back(real("concrete.softening", field(&P::concrete, &Con::softening), factor()));
+    r.push_back(real("concrete.tension_ratio", field(&P::concrete, &Con::tension_ratio), factor()));
+    r.push_back(real("concrete.zeta1", field(&P::concrete, &Con::zeta1), factor()));
+    r.push_back(real("concrete.zeta2", field(&P::concrete, &Con::zeta2), factor()));
+    r.push_back(real("concrete.sigma_c1_pa", field(&P::concrete, &Con::sigma_c1_pa), stress()));
+    r.push_back(real("concrete.eps_c2", field(&P::concrete, &Con::eps_c2), strain()));
+    r.push_back(real("concrete.unload_ratio", field(&P::concrete, &Con::unload_ratio), factor()));
+    r.push_back(real("concrete.rolling_stiffness", field(&P::concrete, &Con::rolling_stiffness), factor_or_zero()));
+    r.push_back(real("concrete.moment_limit", field(&P::concrete, &Con::moment_limit), factor_or_zero()));
+    r.push_back(real("concrete.interaction_range", field(&P::concrete, &Con::interaction_range), closed(1.0, 10.0)));
     r.push_back(boolean("concrete.shear_breaks_link", field(&P::concrete, &Con::shear_breaks_link)));
     r.push_back(boolean("concrete.contact_hardening", field(&P::concrete, &Con::contact_hardening)));
     r.push_back(boolean("concrete.contact_moment", field(&P::concrete, &Con::contact_moment)));
     r.push_back(choice("concrete.tension_origin", field(&P::concrete, &Con::tension_origin),
                        {{"plastic", TensionOrigin::Plastic}, {"initial", TensionOrigin::Initial}}));
 
-    r.push_back(real("steel.young_pa", field(&P::steel, &Ste::young_pa), positive()));
-    r.push_back(real("steel.yield_pa", field(&P::steel, &Ste::yield_pa), positive()));
-    r.push_back(real("steel.rupture_strain", field(&P::steel, &Ste::rupture_strain), positive()));
-    r.push_back(real("steel.density_kg_m3", field(&P::steel, &Ste::density_kg_m3), positive()));
+    r.push_back(real("steel.young_pa", field(&P::steel, &Ste::young_pa), modulus()));
+    r.push_back(real("steel.yield_pa", field(&P::steel, &Ste::yield_pa), stress()));
+    r.push_back(real("steel.rupture_strain", field(&P::steel, &Ste::rupture_strain), open_closed(0.0, B::kMaxFactor)));
+    r.push_back(real("steel.density_kg_m3", field(&P::steel, &Ste::density_kg_m3), density()));
     // H = K_n h/(1 - h): h = 1 would divide by zero, h > 1 give a negative H.
     r.push_back(real("steel.hardening_ratio", field(&P::steel, &Ste::hardening_ratio), closed_open(0.0, 1.0)));
 
-    r.push_back(real("missile.mass_kg", field(&P::missile, &Mis::mass_kg), positive()));
-    r.push_back(real("missile.diameter_m", field(&P::missile, &Mis::diameter_m), positive()));
-    r.push_back(real("missile.velocity_m_s", field(&P::missile, &Mis::velocity_m_s), non_negative()));
-    r.push_back(real("missile.length_m", field(&P::missile, &Mis::length_m), non_negative()));
-    r.push_back(real("missile.density_kg_m3", field(&P::missile, &Mis::density_kg_m3), positive()));
+    r.push_back(real("missile.mass_kg", field(&P::missile, &Mis::mass_kg), open_closed(0.0, B::kMaxMass_kg)));
+    r.push_back(real("missile.diameter_m", field(&P::missile, &Mis::diameter_m), length()));
+    r.push_back(real("missile.velocity_m_s", field(&P::missile, &Mis::velocity_m_s), closed(0.0, B::kMaxSpeed_m_s)));
+    r.push_back(real("missile.length_m", field(&P::missile, &Mis::length_m), length_or_zero()));
+    r.push_back(real("missile.density_kg_m3", field(&P::missile, &Mis::density_kg_m3), density()));
     r.push_back(choice("missile.nose", field(&P::missile, &Mis::nose),
-                       {{"flat", NoseShape::Flat}, {"hemispherical", NoseShape::Hemispherical},
-                        {"ogive", NoseShape::Ogive}}));
-    r.push_back(real("missile.crh", field(&P::missile, &Mis::crh), at_least(0.5)));
+                       {{"flat", NoseShape::Flat}, {"hemispherical", NoseShape::Hemispherical}}));
+    r.push_back(real("missile.crh", field(&P::missile, &Mis::crh), closed(0.5, B::kMaxFactor)));
     r.push_back(real("missile.friction_deg", field(&P::missile, &Mis::friction_deg), angle_deg()));
-    r.push_back(real("missile.standoff_m", field(&P::missile, &Mis::standoff_m), non_negative()));
+    r.push_back(real("missile.standoff_m", field(&P::missile, &Mis::standoff_m), length_or_zero()));
     r.push_back(boolean("missile.contact_hardening", field(&P::missile, &Mis::contact_hardening)));
 
-    r.push_back(vector("slab.size_m", field(&P::slab, &SlabParams::size_m), positive(), Direction::Any));
-    r.push_back(real("slab.fixed_border_m", field(&P::slab, &SlabParams::fixed_border_m), non_negative()));
+    r.push_back(vector("slab.size_m", field(&P::slab, &SlabParams::size_m), length(), Direction::Any));
+    r.push_back(real("slab.fixed_border_m", field(&P::slab, &SlabParams::fixed_border_m), length_or_zero()));
 
     r.push_back(boolean("rebar.enabled", field(&P::rebar, &RebarParams::enabled)));
     r.push_back(integer("rebar.bars_per_layer", field(&P::rebar, &RebarParams::bars_per_layer), 1, 10000));
     r.push_back(integer("rebar.des_per_bar", field(&P::rebar, &RebarParams::des_per_bar), 2, 1000000));
-    r.push_back(real("rebar.bar_radius_m", field(&P::rebar, &RebarParams::bar_radius_m), positive()));
-    r.push_back(real("rebar.cover_m", field(&P::rebar, &RebarParams::cover_m), non_negative()));
+    r.push_back(real("rebar.bar_radius_m", field(&P::rebar, &RebarParams::bar_radius_m), radius()));
+    r.push_back(real("rebar.cover_m", field(&P::rebar, &RebarParams::cover_m), length_or_zero()));
 
-    r.push_back(real("packing.r_min_m", field(&P::packing, &PackingParams::r_min_m), positive()));
-    r.push_back(real("packing.r_max_m", field(&P::packing, &PackingParams::r_max_m), positive()));
+    r.push_back(real("packing.r_min_m", field(&P::packing, &PackingParams::r_min_m), radius()));
+    r.push_back(real("packing.r_max_m", field(&P::packing, &PackingParams::r_max_m), radius()));
     r.push_back(real("packing.solid_fraction", field(&P::packing, &PackingParams::solid_fraction), open_closed(0.0, 0.74)));
     r.push_back(boolean("packing.cylinder_wall", field(&P::packing, &PackingParams::cylinder_wall)));
 
     r.push_back(text("particles.file", field(&P::particles, &ParticlesParams::file), Emptiness::Allowed,
                      "CSV path x,y,z,radius,vx,vy,vz,material,fixed, relative to the scenario"));
-    r.push_back(vector("particles.fcc_block_m", field(&P::particles, &ParticlesParams::fcc_block_m), non_negative(),
-                       Direction::Any));
-    r.push_back(real("particles.fcc_radius_m", field(&P::particles, &ParticlesParams::fcc_radius_m), non_negative()));
-    r.push_back(vector("particles.fcc_velocity_m_s", field(&P::particles, &ParticlesParams::fcc_velocity_m_s),
-                       any_number(), Direction::Any));
+    r.push_back(vector("particles.fcc_block_m", field(&P::particles, &ParticlesParams::fcc_block_m), length_or_zero(), Direction::Any));
+    r.push_back(real("particles.fcc_radius_m", field(&P::particles, &ParticlesParams::fcc_radius_m), closed(0.0, B::kMaxRadius_m)));
+    r.push_back(vector("particles.fcc_velocity_m_s", field(&P::particles, &ParticlesParams::fcc_velocity_m_s), speed_component(), Direction::Any));
 
     using Spe = SpecimenParams;
-    r.push_back(real("specimen.diameter_m", field(&P::specimen, &Spe::diameter_m), positive()));
-    r.push_back(real("specimen.height_m", field(&P::specimen, &Spe::height_m), positive()));
-    r.push_back(real("specimen.edge_m", field(&P::specimen, &Spe::edge_m), positive()));
-    r.push_back(real("specimen.strain_rate_s", field(&P::specimen, &Spe::strain_rate_s), positive()));
+    r.push_back(real("specimen.diameter_m", field(&P::specimen, &Spe::diameter_m), length()));
+    r.push_back(real("specimen.height_m", field(&P::specimen, &Spe::height_m), length()));
+    r.push_back(real("specimen.edge_m", field(&P::specimen, &Spe::edge_m), length()));
+    r.push_back(real("specimen.strain_rate_s", field(&P::specimen, &Spe::strain_rate_s), open_closed(0.0, B::kMaxStrainRate_s)));
     r.push_back(real("specimen.platen_friction_deg", field(&P::specimen, &Spe::platen_friction_deg), angle_deg()));
     r.push_back(choice("specimen.ends", field(&P::specimen, &Spe::ends),
                        {{"clamped", SpecimenEnds::Clamped}, {"walls", SpecimenEnds::Walls}}));
     r.push_back(real("specimen.stop_stress_ratio", field(&P::specimen, &Spe::stop_stress_ratio), closed_open(0.0, 1.0)));
-    r.push_back(real("specimen.max_strain", field(&P::specimen, &Spe::max_strain), positive()));
-    r.push_back(real("specimen.max_mean_stress_pa", field(&P::specimen, &Spe::max_mean_stress_pa), positive()));
+    r.push_back(real("specimen.max_strain", field(&P::specimen, &Spe::max_strain), strain()));
+    r.push_back(real("specimen.max_mean_stress_pa", field(&P::specimen, &Spe::max_mean_stress_pa), stress()));
 
-    r.push_back(real("link.r1_m", field(&P::link, &LinkDriverParams::r1_m), positive()));
-    r.push_back(real("link.r2_m", field(&P::link, &LinkDriverParams::r2_m), positive()));
-    r.push_back(real("link.d_init_m", field(&P::link, &LinkDriverParams::d_init_m), non_negative()));
+    r.push_back(real("link.r1_m", field(&P::link, &LinkDriverParams::r1_m), radius()));
+    r.push_back(real("link.r2_m", field(&P::link, &LinkDriverParams::r2_m), radius()));
+    r.push_back(real("link.d_init_m", field(&P::link, &LinkDriverParams::d_init_m), closed(0.0, 2.0 * B::kMaxRadius_m)));
     return r;
   }();
   return rules;
@@ -402,10 +431,9 @@ const std::vector<Rule<Params>>& param_rules() {
 const std::vector<Rule<WallParams>>& wall_rules() {
   static const std::vector<Rule<WallParams>> rules = [] {
     std::vector<Rule<WallParams>> r;
-    r.push_back(vector("point_m", wall_field(&WallParams::point_m), any_number(), Direction::Any));
+    r.push_back(vector("point_m", wall_field(&WallParams::point_m), coordinate(), Direction::Any));
     r.push_back(vector("normal", wall_field(&WallParams::normal), any_number(), Direction::Unit));
-    r.push_back(vector("velocity_m_s", wall_field(&WallParams::velocity_m_s), any_number(),
-                       Direction::Any));
+    r.push_back(vector("velocity_m_s", wall_field(&WallParams::velocity_m_s), speed_component(), Direction::Any));
     r.push_back(real("friction_deg", wall_field(&WallParams::friction_deg), angle_deg()));
     return r;
   }();
@@ -771,6 +799,54 @@ Origin origin_of(const Loading& state, const std::vector<std::string>& keys) {
   return best;
 }
 
+// DEs the scenario asks to build, estimated from below: more than
+// bounds::kMaxParticles is refused (memory, and hours per step) before packing.
+void check_particle_count(const Loading& state) {
+  const Params& p = state.params;
+  const auto refuse = [&](const std::vector<std::string>& keys, double count, const std::string& what) {
+    if (count <= static_cast<double>(bounds::kMaxParticles)) return;
+    const Origin at = origin_of(state, keys);
+    throw InputError(at.file, at.line,
+                     what + " would hold about " + format_number(std::round(count)) + " DEs; expected at most " +
+                         std::to_string(bounds::kMaxParticles) + " (larger DEs or a smaller specimen)");
+  };
+  const double pi = 3.141592653589793;
+  if (p.particles.file.empty() && p.particles.fcc_radius_m > 0.0) {
+    if (p.particles.fcc_radius_m < bounds::kMinRadius_m) {
+      const Origin at = origin_of(state, {"particles.fcc_radius_m"});
+      throw InputError(at.file, at.line,
+                       "particles.fcc_radius_m: " + format_number(p.particles.fcc_radius_m) +
+                           " is out of range; expected 0 (no block) or a radius in [" +
+                           format_number(bounds::kMinRadius_m) + ", " + format_number(bounds::kMaxRadius_m) + "]");
+    }
+    double count = 1.0;
+    for (double edge : p.particles.fcc_block_m) count *= edge / (2.0 * p.particles.fcc_radius_m) + 1.0;
+    refuse({"particles.fcc_block_m", "particles.fcc_radius_m"}, count, "the FCC block");
+  }
+  // A packing at solid fraction f of DEs no larger than r_max.
+  const double de_volume = 4.0 / 3.0 * pi * std::pow(p.packing.r_max_m, 3);
+  const auto packed = [&](double volume) { return p.packing.solid_fraction * volume / de_volume; };
+  const std::vector<std::string> packing_keys{"packing.r_max_m", "packing.solid_fraction"};
+  const std::string& type = p.simulation.type;
+  if (type == "impact") {
+    std::vector<std::string> keys = packing_keys;
+    keys.push_back("slab.size_m");
+    refuse(keys, packed(p.slab.size_m[0] * p.slab.size_m[1] * p.slab.size_m[2]), "the slab");
+    if (p.rebar.enabled)  // four grid layers
+      refuse({"rebar.bars_per_layer", "rebar.des_per_bar"},
+             4.0 * p.rebar.bars_per_layer * static_cast<double>(p.rebar.des_per_bar), "the rebar");
+  } else if (type == "uniaxial") {
+    std::vector<std::string> keys = packing_keys;
+    keys.insert(keys.end(), {"specimen.diameter_m", "specimen.height_m"});
+    const double radius = 0.5 * p.specimen.diameter_m;
+    refuse(keys, packed(pi * radius * radius * p.specimen.height_m), "the cylinder");
+  } else if (type == "hydrostatic") {
+    std::vector<std::string> keys = packing_keys;
+    keys.push_back("specimen.edge_m");
+    refuse(keys, packed(std::pow(p.specimen.edge_m, 3)), "the cube");
+  }
+}
+
 void finish(Loading& state, const std::string& default_name) {
   Params& p = state.params;
   if (p.packing.r_min_m > p.packing.r_max_m) {
@@ -779,7 +855,7 @@ void finish(Loading& state, const std::string& default_name) {
                      "packing.r_min_m = " + format_number(p.packing.r_min_m) + " exceeds packing.r_max_m = " +
                          format_number(p.packing.r_max_m) + "; expected r_min_m <= r_max_m");
   }
-  if (p.simulation.name.empty()) p.simulation.name = default_name;
+  if (p.simulation.name.empty()) p.simulation.name = bounds::plain_name_from(default_name);
 
   // particles.file: relative to the scenario when it comes from the file (SPEC 7).
   std::string& particle_file = p.particles.file;
@@ -800,6 +876,7 @@ void finish(Loading& state, const std::string& default_name) {
                      "particles.file = \"PATH.csv\" with columns x,y,z,radius,vx,vy,vz,material,fixed "
                      "(or particles.fcc_radius_m > 0 with particles.fcc_block_m)");
   }
+  check_particle_count(state);
   if (!particle_file.empty()) {
     std::error_code ec;
     if (!fs::is_regular_file(particle_file, ec)) {
@@ -810,6 +887,16 @@ void finish(Loading& state, const std::string& default_name) {
                            "); expected an existing CSV file, relative paths taken from the scenario's "
                            "directory");
     }
+  }
+  if (p.simulation.type == "free" && p.simulation.steps <= 0 && p.simulation.duration_s <= 0.0) {
+    Origin at = origin_of(state, {"simulation.type"});
+    const auto table = state.section_lines.find("simulation");
+    if (at.line == 0 && table != state.section_lines.end()) at.line = table->second;
+    if (at.line == 0 && at.file != kSetFile) at.line = 1;
+    throw InputError(at.file, at.line,
+                     "a \"free\" scenario needs simulation.steps (1 to " + std::to_string(bounds::kMaxSteps) +
+                         ") or simulation.duration_s (> 0 s, at most " + format_number(bounds::kMaxDuration_s) +
+                         " s)");
   }
 }
 
@@ -867,8 +954,12 @@ std::string describe_parameters() {
   };
   std::vector<Line> lines;
   const Params defaults;
-  for (const auto& rule : param_rules())
-    lines.push_back({rule.key, kind_name(rule.kind), rule.show(defaults), rule.allowed});
+  for (const auto& rule : param_rules()) {
+    std::string value = rule.show(defaults);
+    // One of the two says how long to run; by default neither is given.
+    if (rule.key == kSteps || rule.key == kDuration) value = "none";
+    lines.push_back({rule.key, kind_name(rule.kind), value, rule.allowed});
+  }
   const WallParams wall;
   for (const auto& rule : wall_rules())
     lines.push_back({wall_key(0, rule.key).replace(6, 1, "N"), kind_name(rule.kind), rule.show(wall),

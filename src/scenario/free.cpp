@@ -46,8 +46,6 @@ class FreeRun : public PreparedRun {
       wall.tan_friction = std::tan(deg_to_rad(w.friction_deg));
       sim_.walls.push_back(wall);
     }
-    if (p.simulation.steps <= 0 && p.simulation.duration_s <= 0.0)
-      throw InputError(scenario.file, 0, "simulation.steps or simulation.duration_s is required (> 0) for type \"free\"");
   }
 
   nlohmann::json run(const RunSettings& settings) override {
@@ -81,7 +79,7 @@ std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario) {
   if (type == "hydrostatic") return prepare_hydrostatic(scenario);
   if (type == "impact") return prepare_impact(scenario);
   throw InputError(scenario.file, 0,
-                   "simulation.type \"" + type + "\" is not available yet; available: \"free\", \"impact\", \"uniaxial\", \"hydrostatic\"");
+                   "internal: simulation.type \"" + type + "\" has no runner");
 }
 
 }  // namespace demcrete

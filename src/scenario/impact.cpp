@@ -51,8 +51,6 @@ class ImpactRun : public PreparedRun {
       throw InputError(file, 0, fmt::format("missile.diameter_m = {} is not smaller than the free part of the slab "
                                             "({} m between the fixed borders)", p.missile.diameter_m,
                                             std::min(lx, ly) - 2.0 * slab.fixed_border_m));
-    if (p.missile.nose == NoseShape::Ogive)
-      throw InputError(file, 0, "missile.nose = \"ogive\" has no contact surface yet; expected \"flat\" or \"hemispherical\"");
     if (h < 4.0 * p.packing.r_max_m)
       throw InputError(file, 0, fmt::format("slab.size_m thickness {} m is under 4 packing.r_max_m", h));
     if (p.rebar.enabled) {

@@ -12,6 +12,8 @@
 #include <stdexcept>
 
 #include "analysis/link_statistics.hpp"
+#include "core/error.hpp"
+#include "io/input_bounds.hpp"
 #include "io/vtk.hpp"
 
 namespace demcrete {
@@ -98,10 +100,42 @@ void add_standard_outputs(LoopControl& control, bool with_links, LinkSampleHook 
 
 std::int64_t steps_for(const SimulationParams& p, double dt) {
   if (p.steps > 0) return p.steps;
-  return static_cast<std::int64_t>(std::ceil(p.duration_s / dt - 1e-9));
+  // In double first: duration_s / dt may exceed any integer, or round to 0 steps.
+  const double steps = std::ceil(p.duration_s / dt - 1e-9);
+  if (!(steps >= 1.0 && steps <= static_cast<double>(bounds::kMaxSteps)))
+    throw InputError("simulation.duration_s", -1,
+                     fmt::format("{:g} s at the time step dt = {:g} s is {:g} steps; expected a duration of 1 to "
+                                 "{} steps (or simulation.steps)",
+                                 p.duration_s, dt, steps + 0.0, bounds::kMaxSteps));
+  return static_cast<std::int64_t>(steps);
 }
 
 namespace {
+
+// The first non-finite value of the state (DEs, then walls, then bodies), in
+// words, or "" when every value is finite. Read at samples only: it changes no
+// bit of a run, and costs one pass over the DEs per series row.
+std::string non_finite_state(const Simulation& sim) {
+  const auto finite = [](const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); };
+  const auto shown = [](const Vec3& v) { return fmt::format("({:g}, {:g}, {:g})", v.x(), v.y(), v.z()); };
+  const ParticleStore& P = sim.particles;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!finite(P.position[i])) return fmt::format("DE {} position {} m", i, shown(P.position[i]));
+    if (!finite(P.velocity[i])) return fmt::format("DE {} velocity {} m/s", i, shown(P.velocity[i]));
+    if (!finite(P.angular_velocity[i]))
+      return fmt::format("DE {} angular velocity {} rad/s", i, shown(P.angular_velocity[i]));
+  }
+  for (std::size_t w = 0; w < sim.walls.size(); ++w)
+    if (!finite(sim.walls[w].point) || !finite(sim.walls[w].force))
+      return fmt::format("wall {} force {} N", w, shown(sim.walls[w].force));
+  for (std::size_t b = 0; b < sim.bodies.size(); ++b) {
+    const RigidBody& body = sim.bodies[b];
+    if (!finite(body.position) || !finite(body.velocity) || !finite(body.angular_velocity))
+      return fmt::format("body {} velocity {} m/s", b, shown(body.velocity));
+  }
+  if (!std::isfinite(sim.kinetic_energy())) return "kinetic energy not finite";
+  return "";
+}
 
 std::string format_duration(double s) {
   if (!std::isfinite(s)) return "?";
@@ -124,6 +158,13 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
   const bool vtk = control.vtk_every > 0;
   if (vtk) fs::create_directories(out / "vtk");
 
+  std::string diverged;  // set by a sample that finds a non-finite state
+  const auto stop_if_diverged = [&]() {
+    if (diverged.empty()) return;
+    if (settings.progress) std::fprintf(stderr, "\r%100s\r", "");
+    throw DivergedError(fmt::format("step {}, t = {:.6g} s: {}; the files written so far are kept in {}",
+                                    sim.step_count, sim.time, diverged, settings.out_dir));
+  };
   auto sample = [&]() {
     ScopedPhase timer(sim.timers, Phase::Output);
     char cell[32];
@@ -136,6 +177,7 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
     const double error = sim.energy_snapshot().balance_error();
     result.max_abs_balance_error = std::max(result.max_abs_balance_error, std::fabs(error));
     result.final_balance_error = error;
+    diverged = non_finite_state(sim);
   };
   auto snapshot = [&]() {
     ScopedPhase timer(sim.timers, Phase::Output);
@@ -161,15 +203,23 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
   double last_progress = start;
   sample();
   if (vtk) snapshot();
+  stop_if_diverged();
   const std::int64_t first_step = sim.step_count;
   for (std::int64_t s = 1; s <= control.steps; ++s) {
-    sim.step();
+    try {
+      sim.step();
+    } catch (const DivergedError& e) {  // a step that cannot go on (no cell for a NaN position)
+      sample();
+      if (diverged.empty()) diverged = e.what();
+      stop_if_diverged();
+    }
     const bool last = s == control.steps;
     bool stop = false;
     if (control.observe) control.observe(sim);
     if (control.stop) stop = control.stop(sim, result.stop_reason);
     if (s % control.series_every == 0 || last || stop) sample();
     if (vtk && (s % control.vtk_every == 0 || last || stop)) snapshot();
+    stop_if_diverged();
     const double now = omp_get_wtime();
     if (settings.progress && now - last_progress > 0.5) {
       last_progress = now;
