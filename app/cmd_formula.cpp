@@ -42,11 +42,11 @@ double parse_number(const std::string& option, const std::string& text) {
   const double value = std::strtod(begin, &end);
   if (text.empty() || end == begin || *end != '\0') {
     throw InputError(option, 0,
-                     "'" + text + "' is not a number; expected a decimal number such as 0.2 "
+                     quote_input(text) + " is not a number; expected a decimal number such as 0.2 "
                      "or 4e7");
   }
   if (errno == ERANGE) {
-    throw InputError(option, 0, "'" + text + "' is out of the range of a double; expected a "
+    throw InputError(option, 0, quote_input(text) + " is out of the range of a double; expected a "
                                 "magnitude between about 1e-308 and 1e308");
   }
   return value;
@@ -75,7 +75,7 @@ NoseShape parse_nose(const std::string& text) {
   if (text == "hemispherical") return NoseShape::Hemispherical;
   if (text == "ogive") return NoseShape::Ogive;
   throw InputError("--nose", 0,
-                   "unknown nose shape '" + text + "'; expected flat, hemispherical or ogive");
+                   "unknown nose shape " + quote_input(text) + "; expected flat, hemispherical or ogive");
 }
 
 const char* nose_name(NoseShape nose) {
@@ -171,10 +171,10 @@ int run_formula(const FormulaOptions& o) {
     if (!o.extras.empty()) {
       const std::string& first = o.extras.front();
       const bool is_option = first.rfind("-", 0) == 0;
-      throw InputError(is_option ? first : "formula", 0,
+      throw InputError(is_option ? printable(first, 60) : "formula", 0,
                        is_option ? "unknown option; see demcrete formula --help for the options"
-                                 : "unexpected argument '" + first +
-                                       "'; expected options --name value after the formula");
+                                 : "unexpected argument " + quote_input(first) +
+                                       "; expected options --name value after the formula");
     }
     nlohmann::ordered_json out;
     if (o.formula == "li-chen") {
@@ -185,7 +185,7 @@ int run_formula(const FormulaOptions& o) {
       throw InputError("formula", 0, "missing the formula name; expected li-chen or fullard");
     } else {
       throw InputError("formula", 0,
-                       "unknown formula '" + o.formula + "'; expected li-chen or fullard");
+                       "unknown formula " + quote_input(o.formula) + "; expected li-chen or fullard");
     }
     // Inputs within their bounds can still give an overflow (a huge mass on a
     // tiny diameter): refused, never printed as null.
@@ -198,7 +198,8 @@ int run_formula(const FormulaOptions& o) {
     return 0;
   } catch (const InputError& e) {
     // Options have no line: "error: --mass_kg: ...".
-    std::cerr << (e.line() > 0 ? e.formatted() : "error: " + e.file() + ": " + e.what()) << '\n';
+    std::cerr << (e.line() > 0 ? e.formatted() : "error: " + printable(e.file()) + ": " + printable(e.what(), 1000))
+              << '\n';
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: formula: internal failure: " << e.what() << '\n';

@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -26,6 +25,7 @@
 #include "core/error.hpp"
 #include "core/params.hpp"
 #include "io/input_bounds.hpp"
+#include "io/input_file.hpp"
 #include "io/scenario.hpp"
 #include "laws/concrete_law.hpp"
 #include "laws/contact_law.hpp"
@@ -54,13 +54,6 @@ struct HistoryRow {
   long line;          // in the history file
 };
 
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return "";
-  const auto last = text.find_last_not_of(" \t\r\n");
-  return text.substr(first, last - first + 1);
-}
-
 // A whole-string finite number, or false.
 bool parse_number(const std::string& text, double& value) {
   if (text.empty()) return false;
@@ -86,10 +79,10 @@ void apply_set(DriverSetup& setup, const std::string& assignment) {
       setup.steel_link = value == "steel";
       return;
     }
-    throw InputError("--set", 0, key + " = " + value + " is not a material; expected \"concrete\" or \"steel\"");
+    throw InputError("--set", 0, key + " = " + quote_input(value) + " is not a material; expected \"concrete\" or \"steel\"");
   }
   if (key.rfind("concrete.", 0) != 0 && key.rfind("steel.", 0) != 0 && key.rfind("link.", 0) != 0)
-    throw InputError("--set", 0, "unknown key '" + key + "'; the law driver accepts concrete.*, steel.* (SPEC 3.8), "
+    throw InputError("--set", 0, "unknown key " + quote_input(key) + "; the law driver accepts concrete.*, steel.* (SPEC 3.8), "
                                  "link.r1_m, link.r2_m, link.d_init_m and link.material");
   Params params;
   params.concrete = setup.concrete;
@@ -103,54 +96,35 @@ void apply_set(DriverSetup& setup, const std::string& assignment) {
 
 // ---- history CSV ---------------------------------------------------------
 
-std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string::size_type start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    cells.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) return cells;
-    start = comma + 1;
-  }
-}
-
 std::vector<HistoryRow> read_history(const std::string& file) {
-  std::ifstream in(file);
-  if (!in)
-    throw InputError(file, 0, "cannot open the history file; expected a readable CSV with header u_m,s_m,theta_rad");
   static const char* const kColumns[3] = {"u_m", "s_m", "theta_rad"};
   static const char* const kUnits[3] = {"m", "m", "rad"};
-  std::string line;
-  long line_number = 0;
-  if (!std::getline(in, line))
-    throw InputError(file, 1, "the file is empty; expected the header u_m,s_m,theta_rad");
-  ++line_number;
-  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark
-  const auto header = split_cells(line);
+  const double limits[3] = {bounds::kMaxLength_m, bounds::kMaxLength_m, bounds::kMaxRotation_rad};
+  // The particle CSV's rule for comments, blank lines and the header (io/input_file.hpp).
+  CsvLines lines(file, bounds::kMaxHistoryCsvBytes, "history CSV", "u_m,s_m,theta_rad");
+  const std::string_view header_line = lines.header();
+  const auto header = split_csv_fields(header_line);
   if (header.size() != 3 || header[0] != kColumns[0] || header[1] != kColumns[1] || header[2] != kColumns[2])
-    throw InputError(file, 1, "header is '" + trim(line) + "'; expected u_m,s_m,theta_rad");
+    throw InputError(file, lines.header_line(), "header is " + quote_input(header_line) + "; expected u_m,s_m,theta_rad");
 
   std::vector<HistoryRow> rows;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (trim(line).empty()) continue;
-    const auto cells = split_cells(line);
+  std::string_view line;
+  while (lines.next_row(line)) {
+    const auto cells = split_csv_fields(line);
     if (cells.size() != 3)
-      throw InputError(file, line_number, std::to_string(cells.size()) +
-                                              " cells; expected 3 (u_m,s_m,theta_rad)");
+      throw InputError(file, lines.line(), std::to_string(cells.size()) + " cells; expected 3 (u_m,s_m,theta_rad)");
     double values[3];
-    for (int k = 0; k < 3; ++k)
-      if (!parse_number(cells[k], values[k]))
-        throw InputError(file, line_number, std::string(kColumns[k]) + " is '" + cells[k] +
-                                                "'; expected a finite number in " + kUnits[k]);
-    const double limits[3] = {bounds::kMaxLength_m, bounds::kMaxLength_m, bounds::kMaxRotation_rad};
-    for (int k = 0; k < 3; ++k)
+    for (int k = 0; k < 3; ++k) {
+      if (!parse_number(std::string(cells[k]), values[k]))
+        throw InputError(file, lines.line(), std::string(kColumns[k]) + " is " + quote_input(cells[k]) +
+                                                 "; expected a finite number in " + kUnits[k]);
       if (!(std::fabs(values[k]) <= limits[k]))
-        throw InputError(file, line_number, std::string(kColumns[k]) + " is '" + cells[k] +
-                                                "', out of range; expected a number in [-" +
-                                                std::to_string(static_cast<long>(limits[k])) + ", " +
-                                                std::to_string(static_cast<long>(limits[k])) + "] " + kUnits[k]);
-    rows.push_back({values[0], values[1], values[2], line_number});
+        throw InputError(file, lines.line(), std::string(kColumns[k]) + " is " + quote_input(cells[k]) +
+                                                 ", out of range; expected a number in [-" +
+                                                 std::to_string(static_cast<long>(limits[k])) + ", " +
+                                                 std::to_string(static_cast<long>(limits[k])) + "] " + kUnits[k]);
+    }
+    rows.push_back({values[0], values[1], values[2], lines.line()});
   }
   return rows;
 }

@@ -128,7 +128,7 @@ void add_run_command(CLI::App& app, int& status) {
   cmd->add_option("--out", options->out, "Output folder (default out/<scenario name>); must be new or empty");
   cmd->add_option("--set", options->sets, "Override a scenario key: --set section.key=VALUE (repeatable)");
   cmd->add_option("--threads", options->threads, "OpenMP threads (default: simulation.threads, else all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 65536));
   cmd->add_flag("--quiet", options->quiet, "No progress line, no end-of-run report");
   cmd->add_flag("--keys", options->keys, "List every scenario key with its type, default and range, and exit");
   cmd->callback([options, &status]() { status = run(*options); });

@@ -202,9 +202,9 @@ TEST_F(ParticlesCsvTest, RejectsEachBadFileAtItsLine) {
       {"material 2", head + "0,0,0,0.01,0,0,0,2,0\n", 4, "column 'material'"},
       {"fixed 2", head + "0,0,0,0.01,0,0,0,steel,2\n", 4, "column 'fixed': expected 0 or 1, got '2'"},
       {"fixed word", head + "0,0,0,0.01,0,0,0,steel,yes\n", 4, "column 'fixed': expected 0 or 1"},
-      {"empty file", "", 1, "no particles"},
-      {"only comments", "# nothing\n\n# here\n", 3, "no particles"},
-      {"header only", "# c\n\n" + kHeader + "\n\n", 3, "no particles: no rows after the header"},
+      {"empty file", "", 1, "the file is empty"},
+      {"only comments", "# nothing\n\n# here\n", 3, "the file is empty"},
+      {"header only", "# c\n\n" + kHeader + "\n\n", 3, "no rows after the header"},
   };
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);

@@ -402,13 +402,15 @@ TEST_F(ScenarioTest, FreeScenarioNeedsAnExistingParticleFile) {
 TEST_F(ScenarioTest, NamesArePlainFileNames) {
   EXPECT_EQ(load("[simulation]\ntype = \"impact\"\nname = \"run-1.a_b\"\n").params.simulation.name, "run-1.a_b");
   for (const std::string& bad : std::vector<std::string>{"../../escape", "a/b", ".hidden", "x'; touch y; echo '", "a b", "",
-                                std::string(101, 'a'), std::string("a\0b", 3)}) {
+                                std::string(101, 'a')}) {
     SCOPED_TRACE(bad);
     expect_input_error([&] { load("[simulation]\ntype = \"impact\"\n", {"simulation.name=" + bad}); }, "--set",
                        0, {"simulation.name", "plain file name"});
   }
   expect_input_error([&] { load("[simulation]\ntype = \"impact\"\n\nname = \"../x\"\n"); },
                      (dir_ / "case.toml").string(), 4, {"simulation.name"});
+  expect_input_error([&] { load("[simulation]\ntype = \"impact\"\n", {std::string("simulation.name=a\0b", 19)}); },
+                     "--set", 0, {"control byte", "a\\0b"});
   // A stem that is not a plain name gives one: other bytes become '_'.
   const std::string path = write(".my run's.toml", "[simulation]\ntype = \"impact\"\n");
   EXPECT_EQ(load_scenario_file(path, {}).params.simulation.name, "_my_run_s");

@@ -2,10 +2,45 @@
 // what was expected; main prints "error: <file>:<line>: <message>" and exits 2.
 // Internal invariants use assert() instead.
 #pragma once
+#include <cstddef>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace demcrete {
+
+// Text from the user, fit for a one-line message: control bytes escaped (\0,
+// \n, \t, \xNN), cut to `max` characters with "..." (a 50 MB key is not echoed).
+inline std::string printable(std::string_view text, std::size_t max = 200) {
+  std::string out;
+  for (const char c : text) {
+    if (out.size() >= max) {
+      out += "...";
+      break;
+    }
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte == 0) {
+      out += "\\0";
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (byte < 0x20 || byte == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", byte);
+      out += hex;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+// User text in quotes, cut shorter: 'text' or 'text...'.
+inline std::string quote_input(std::string_view text, std::size_t max = 60) { return "'" + printable(text, max) + "'"; }
 
 class InputError : public std::runtime_error {
  public:
@@ -15,9 +50,12 @@ class InputError : public std::runtime_error {
   long line() const { return line_; }
   // The one line main prints. A "file" starting with "--" is a command-line
   // option (--set, --mass_kg) and a negative line means none: "error: --set: ...".
+  // Control bytes are escaped and the file and message cut (each part that
+  // echoes user text is cut shorter where it is made), so this is one line.
   std::string formatted() const {
     const bool no_line = line_ < 0 || file_.rfind("--", 0) == 0;
-    return "error: " + file_ + (no_line ? "" : ":" + std::to_string(line_)) + ": " + what();
+    return "error: " + printable(file_) + (no_line ? "" : ":" + std::to_string(line_)) + ": " +
+           printable(what(), 1000);
   }
 
  private:

@@ -18,6 +18,7 @@
 
 #include "core/error.hpp"
 #include "io/input_bounds.hpp"
+#include "io/input_file.hpp"
 
 namespace demcrete {
 namespace {
@@ -55,88 +56,26 @@ std::size_t split(std::string_view line, std::array<std::string_view, kColumnCou
 
 class Reader {
  public:
-  explicit Reader(const std::string& path) : path_(path) {}
+  explicit Reader(const std::string& path)
+      : path_(path), lines_(path, bounds::kMaxParticleCsvBytes, "particle CSV", kHeader) {}
 
   std::vector<ParticleRecord> read() {
-    open();
     std::vector<ParticleRecord> particles;
     std::error_code ec;
     const auto size = std::filesystem::file_size(path_, ec);
     if (!ec) particles.reserve(static_cast<std::size_t>(size / 128));  // rows are ~100-200 bytes
-    bool have_header = false;
-    long header_line = 0;
-    long line_number = 0;
-    std::string_view raw;
-    while (next_line(raw)) {
-      ++line_number;
-      if (line_number == 1 && raw.substr(0, 3) == "\xEF\xBB\xBF") raw.remove_prefix(3);  // UTF-8 BOM
-      const std::string_view line = trim(raw);
-      if (line.empty() || line.front() == '#') continue;
-      if (!have_header) {
-        read_header(line, line_number);
-        have_header = true;
-        header_line = line_number;
-        continue;
-      }
-      particles.push_back(read_row(line, line_number));
-      lines_.push_back(line_number);
+    const std::string_view header = lines_.header();
+    read_header(header, lines_.header_line());
+    std::string_view line;
+    while (lines_.next_row(line)) {
+      particles.push_back(read_row(line, lines_.line()));
+      row_lines_.push_back(lines_.line());
     }
-    if (!have_header)
-      throw InputError(path_, line_number == 0 ? 1 : line_number,
-                       std::string("no particles: the file is empty; expected the header ") + kHeader +
-                           " and one row per particle");
-    if (particles.empty())
-      throw InputError(path_, header_line,
-                       "no particles: no rows after the header; expected at least one row");
     refuse_coincident(particles);
     return particles;
   }
 
  private:
-  void open() {
-    std::error_code ec;
-    if (!std::filesystem::exists(path_, ec))
-      throw InputError(path_, 0, "missing file: no particle CSV file at this path");
-    if (std::filesystem::is_directory(path_, ec))
-      throw InputError(path_, 0, "is a directory; expected a particle CSV file");
-    file_.reset(std::fopen(path_.c_str(), "rb"));
-    if (!file_) throw InputError(path_, 0, std::string("cannot open the particle file: ") + std::strerror(errno));
-    buffer_.resize(1 << 20);
-  }
-
-  // The next line without its '\n', read through a block buffer (no copy of the
-  // whole file in memory); false at the end of the file.
-  bool next_line(std::string_view& line) {
-    while (true) {
-      const char* first = buffer_.data() + begin_;
-      const void* newline = std::memchr(first, '\n', end_ - begin_);
-      if (newline) {
-        const std::size_t length = static_cast<const char*>(newline) - first;
-        line = std::string_view(first, length);
-        begin_ += length + 1;
-        return true;
-      }
-      if (at_end_) {
-        if (begin_ == end_) return false;
-        line = std::string_view(first, end_ - begin_);  // last line, without a final newline
-        begin_ = end_;
-        return true;
-      }
-      // Keep the partial line, make room (doubling for very long lines), read more.
-      std::memmove(buffer_.data(), first, end_ - begin_);
-      end_ -= begin_;
-      begin_ = 0;
-      if (end_ == buffer_.size()) buffer_.resize(2 * buffer_.size());
-      const std::size_t got = std::fread(buffer_.data() + end_, 1, buffer_.size() - end_, file_.get());
-      if (got == 0) {
-        if (std::ferror(file_.get()))
-          throw InputError(path_, 0, std::string("cannot read the particle file: ") + std::strerror(errno));
-        at_end_ = true;
-      }
-      end_ += got;
-    }
-  }
-
   void read_header(std::string_view line, long line_number) {
     std::array<bool, kColumnCount> seen{};
     std::size_t index = 0;
@@ -218,8 +157,8 @@ class Reader {
     for (std::size_t k = 1; k < order.size(); ++k) {
       if (key(order[k - 1]) != key(order[k])) continue;
       const std::size_t first = std::min(order[k - 1], order[k]), second = std::max(order[k - 1], order[k]);
-      throw InputError(path_, lines_[second],
-                       "this DE is at the same position as the DE of line " + std::to_string(lines_[first]) +
+      throw InputError(path_, row_lines_[second],
+                       "this DE is at the same position as the DE of line " + std::to_string(row_lines_[first]) +
                            "; expected distinct positions (two DEs at one point have no contact normal)");
     }
   }
@@ -254,13 +193,9 @@ class Reader {
   }
 
   std::string path_;
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_{nullptr, &std::fclose};
-  std::vector<char> buffer_;
-  std::size_t begin_ = 0;  // unread bytes of buffer_ are [begin_, end_)
-  std::size_t end_ = 0;
-  bool at_end_ = false;
+  CsvLines lines_;  // the one CSV rule (io/input_file.hpp)
   std::array<Column, kColumnCount> column_of_field_{};
-  std::vector<long> lines_;  // the line of each particle read
+  std::vector<long> row_lines_;  // the line of each particle read
 };
 
 // Buffered writer of the CSV text; flushes in large blocks.

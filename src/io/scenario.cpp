@@ -11,16 +11,15 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <utility>
 
 #include "core/error.hpp"
 #include "io/input_bounds.hpp"
+#include "io/input_file.hpp"
 
 namespace demcrete {
 namespace {
@@ -43,12 +42,7 @@ std::string format_vector(const V& v) {
   return "[" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + "]";
 }
 
-std::string in_quotes(std::string_view s) {
-  constexpr std::size_t kMaxShown = 60;
-  std::string out = "\"";
-  out += s.size() > kMaxShown ? std::string(s.substr(0, kMaxShown)) + "..." : std::string(s);
-  return out + "\"";
-}
+std::string in_quotes(std::string_view s) { return "\"" + printable(s, 60) + "\""; }
 
 std::string join(const std::vector<std::string>& items, const std::string& separator) {
   std::string out;
@@ -488,10 +482,10 @@ std::string known_wall_keys() {
 std::string unknown_key_message(const std::string& key) {
   const std::string section = section_of(key);
   if (section == key)
-    return "unknown key '" + key + "'; keys are SECTION.KEY, with sections " + known_sections();
+    return "unknown key " + quote_input(key) + "; keys are SECTION.KEY, with sections " + known_sections();
   if (!is_section(section))
-    return "unknown section [" + section + "] in '" + key + "'; known sections: " + known_sections();
-  return "unknown key '" + key + "'; known keys in [" + section + "]: " + known_keys_in(section);
+    return "unknown section [" + printable(section, 60) + "] in " + quote_input(key) + "; known sections: " + known_sections();
+  return "unknown key " + quote_input(key) + "; known keys in [" + section + "]: " + known_keys_in(section);
 }
 
 // --- reading values --------------------------------------------------------------
@@ -611,8 +605,8 @@ void store_text(const Rule<Target>& rule, Target& target, const std::string& tex
         rule.store(target, read_value(rule, toml::value<std::string>(text)));
       }
     } else if (!node) {
-      throw BadValue{"expected " + expectation(rule.kind, rule.choices) + ", got '" + text +
-                     "', which is not a TOML value"};
+      throw BadValue{"expected " + expectation(rule.kind, rule.choices) + ", got " + quote_input(text) +
+                     ", which is not a TOML value"};
     } else {
       rule.store(target, read_value(rule, *node));
     }
@@ -662,7 +656,7 @@ void read_walls(Loading& state, const toml::node& node, long key_line) {
       const Rule<WallParams>* rule = find_rule(wall_rules(), name);
       if (!rule)
         throw InputError(state.file, static_cast<long>(key.source().begin.line),
-                         "unknown key '" + wall_key(index, name) + "'; known keys in [[walls]]: " +
+                         "unknown key " + quote_input(wall_key(index, name)) + "; known keys in [[walls]]: " +
                              known_wall_keys());
       store_node(*rule, wall, value, wall_key(index, name), state.file);
     }
@@ -681,15 +675,15 @@ void read_document(Loading& state, const toml::table& root) {
     if (!is_section(section)) {
       if (node.is_table() || node.is_array_of_tables())
         throw InputError(state.file, key_line,
-                         "unknown section [" + section + "]; known sections: " + known_sections());
+                         "unknown section [" + printable(section, 60) + "]; known sections: " + known_sections());
       throw InputError(state.file, key_line,
-                       "unknown key '" + section + "' at top level; keys belong in a section: " +
+                       "unknown key " + quote_input(section) + " at top level; keys belong in a section: " +
                            known_sections());
     }
     const toml::table* table = node.as_table();
     if (!table)
       throw InputError(state.file, key_line,
-                       "'" + section + "' must be a section [" + section + "], got " + describe_node(node));
+                       quote_input(section) + " must be a section [" + printable(section, 60) + "], got " + describe_node(node));
     state.section_lines[section] = line_of(node);
     for (auto&& [key, value] : *table) {
       const std::string dotted = section + "." + std::string(key.str());
@@ -718,13 +712,18 @@ std::string trim(std::string_view s) {
 
 // Applies one override and returns its dotted key (walls.N.key for walls).
 std::string apply_assignment(Params& p, const std::string& assignment) {
+  // One line of text: a NUL or a newline would cut or split the value unseen.
+  for (const char c : assignment)
+    if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f)
+      throw InputError(kSetFile, 0,
+                       "control byte in " + quote_input(assignment) + "; expected KEY=VALUE on one line of text");
   const auto eq = assignment.find('=');
   if (eq == std::string::npos)
-    throw InputError(kSetFile, 0, "expected KEY=VALUE (e.g. simulation.steps=100), got '" + assignment + "'");
+    throw InputError(kSetFile, 0, "expected KEY=VALUE (e.g. simulation.steps=100), got " + quote_input(assignment));
   const std::string key = trim(std::string_view(assignment).substr(0, eq));
   const std::string text = trim(std::string_view(assignment).substr(eq + 1));
   if (key.empty())
-    throw InputError(kSetFile, 0, "expected KEY=VALUE with a dotted KEY, got '" + assignment + "'");
+    throw InputError(kSetFile, 0, "expected KEY=VALUE with a dotted KEY, got " + quote_input(assignment));
 
   if (section_of(key) == kWalls) {
     // walls.N.key: N indexes the walls, N == count appends a default wall.
@@ -737,14 +736,14 @@ std::string apply_assignment(Params& p, const std::string& assignment) {
                           parsed.ptr == digits.data() + digits.size() && dot != std::string::npos;
     if (!index_ok || index > p.walls.size())
       throw InputError(kSetFile, 0,
-                       "'" + key + "': expected walls.N.KEY with N in 0.." + std::to_string(p.walls.size()) +
+                       quote_input(key) + ": expected walls.N.KEY with N in 0.." + std::to_string(p.walls.size()) +
                            " (N = " + std::to_string(p.walls.size()) + " appends a wall) and KEY one of " +
                            known_wall_keys());
     const std::string name = rest.substr(dot + 1);
     const Rule<WallParams>* rule = find_rule(wall_rules(), name);
     if (!rule)
       throw InputError(kSetFile, 0,
-                       "unknown key '" + key + "'; known keys in [[walls]]: " + known_wall_keys());
+                       "unknown key " + quote_input(key) + "; known keys in [[walls]]: " + known_wall_keys());
     WallParams wall = index < p.walls.size() ? p.walls[index] : WallParams{};
     store_text(*rule, wall, text, key);
     if (index < p.walls.size()) {
@@ -883,7 +882,7 @@ void finish(Loading& state, const std::string& default_name) {
       const Origin at = origin_of(state, {"particles.file"});
       const char* why = fs::exists(particle_file, ec) ? "is not a regular file" : "does not exist";
       throw InputError(at.file, at.line,
-                       "particles.file: missing file '" + particle_file + "' (" + why +
+                       "particles.file: missing file " + quote_input(particle_file, 200) + " (" + why +
                            "); expected an existing CSV file, relative paths taken from the scenario's "
                            "directory");
     }
@@ -928,17 +927,11 @@ Scenario load(const std::string& toml_text, const std::string& file, const std::
 }  // namespace
 
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& sets) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw InputError(path, 0, "missing file: no scenario file at this path");
-  if (fs::is_directory(path, ec)) throw InputError(path, 0, "is a directory; expected a TOML scenario file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "cannot read the scenario file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, "cannot read the scenario file");
+  // A regular file of at most 1 MiB (io/input_file.hpp): no FIFO, no /dev/zero.
+  const std::string text = read_input_file(path, bounds::kMaxScenarioBytes, "scenario file");
   std::string directory = fs::path(path).parent_path().string();
   if (directory.empty()) directory = ".";
-  return load(text.str(), path, directory, fs::path(path).stem().string(), sets);
+  return load(text, path, directory, fs::path(path).stem().string(), sets);
 }
 
 Scenario load_scenario_text(const std::string& toml_text, const std::string& label,

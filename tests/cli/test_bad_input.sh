@@ -142,4 +142,44 @@ expect_error "formula 1e300" "--velocity_m_s" "$DEMCRETE" formula li-chen --mass
 printf 'u_m,s_m,theta_rad\n0,0,0\n-1e300,0,0\n' > "$WORK/far.csv"
 expect_error "law u = -1e300" ".*far.csv:3" "$DEMCRETE" law --history "$WORK/far.csv"
 [ ! -s "$WORK/stdout" ] || fail "law printed rows before refusing"
+
+# --- Readers: regular files under a size limit, messages short, one line ---------
+mkfifo "$WORK/fifo"
+expect_error "scenario FIFO" ".*fifo:0" timeout 10 "$DEMCRETE" run "$WORK/fifo" --quiet --out "$WORK/never"
+expect_error "scenario /dev/zero" "/dev/zero:0" timeout 10 "$DEMCRETE" run /dev/zero --quiet --out "$WORK/never"
+expect_error "history FIFO" ".*fifo:0" timeout 10 "$DEMCRETE" law --history "$WORK/fifo"
+expect_error "history /dev/zero" "/dev/zero:0" timeout 10 "$DEMCRETE" law --history /dev/zero
+printf '[simulation]\ntype = "free"\nsteps = 10\n[particles]\nfile = "fifo"\n' > "$WORK/fifo_csv.toml"
+expect_error "particle CSV FIFO" ".*fifo_csv.toml:5" timeout 10 "$DEMCRETE" run "$WORK/fifo_csv.toml" --quiet --out "$WORK/never"
+head -c 2000000 /dev/zero | tr '\0' '#' > "$WORK/big.toml"
+expect_error "scenario over 1 MiB" ".*big.toml:0" run "$WORK/big.toml"
+grep -q "at most 1 MiB" "$WORK/stderr" || fail "the size limit is not said: $(cat "$WORK/stderr")"
+# A long name or key is cut in the message, not echoed whole.
+long=$(head -c 100000 /dev/zero | tr '\0' 'k')
+expect_error "long --set key" "--set" run "$WORK/ok.toml" --set "concrete.$long=1"
+expect_error "long name" "--set" run "$WORK/ok.toml" --set "simulation.name=$long"
+printf '[concrete]\n%s = 1\n' "$long" > "$WORK/longkey.toml"
+expect_error "long key in a file" ".*longkey.toml:2" run "$WORK/longkey.toml"
+[ "$(wc -c < "$WORK/stderr")" -lt 1200 ] || fail "a long key is echoed whole ($(wc -c < "$WORK/stderr") bytes)"
+# Control bytes: a newline or a NUL never cuts or splits a message.
+expect_error "newline in --set" "--set" run "$WORK/ok.toml" --set "simulation.name=a
+b"
+grep -q 'control byte' "$WORK/stderr" || fail "newline in --set: $(cat "$WORK/stderr")"
+printf '[simulation]\ntype = "free"\nname = "a\001b"\n' > "$WORK/ctrl.toml"
+expect_error "control byte in the file" ".*ctrl.toml:3" run "$WORK/ctrl.toml"
+printf '[simulation]\ntype = "free"\nst\000eps = 1\n' > "$WORK/nul.toml"
+expect_error "NUL in the file" ".*nul.toml:3" run "$WORK/nul.toml"
+# One CSV rule: the history takes comments and blank lines, refuses a header alone.
+printf '# a comment\n\nu_m,s_m,theta_rad\n# another\n0,0,0\n\n-1e-6,0,0\n' > "$WORK/commented.csv"
+"$DEMCRETE" law --history "$WORK/commented.csv" > "$WORK/law.csv" && [ "$(wc -l < "$WORK/law.csv")" -eq 3 ] \
+  || fail "law refuses the comment lines the particle CSV takes"
+passed=$((passed + 1))
+printf 'u_m,s_m,theta_rad\n' > "$WORK/header_only.csv"
+expect_error "history header only" ".*header_only.csv:1" "$DEMCRETE" law --history "$WORK/header_only.csv"
+# --keys lists what is accepted, --threads says its range in a few digits.
+"$DEMCRETE" run --keys > "$WORK/keys.txt"
+! grep -q 'sweep\|ogive' "$WORK/keys.txt" || fail "--keys lists values that are refused"
+grep -q '^simulation.steps .*\[1, 10000000000\]' "$WORK/keys.txt" || fail "--keys steps range"
+expect_error "--threads -1" "command line:0" "$DEMCRETE" run "$WORK/ok.toml" --threads -1
+! grep -Eq '[0-9]{20}' "$WORK/stderr" || fail "--threads range: $(cat "$WORK/stderr")"
 echo "$passed passed, 0 failed"
