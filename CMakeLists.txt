@@ -12,6 +12,7 @@ option(DEMCRETE_NATIVE "Optimise for this CPU (-march=native); off by default si
 option(DEMCRETE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(DEMCRETE_TESTS "Build the test suite" ON)
 option(DEMCRETE_BENCH "Build the benchmarks" ON)
+option(DEMCRETE_FUZZ "Build only the libFuzzer harnesses of the input readers (clang++; tools/fuzz.sh)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -39,6 +40,12 @@ endif()
 if(DEMCRETE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(DEMCRETE_FUZZ)
+  # The readers alone, instrumented for libFuzzer (tests/fuzz/): nothing else is built.
+  add_subdirectory(tests/fuzz)
+  return()
 endif()
 
 add_subdirectory(src)

@@ -25,7 +25,7 @@
 #include "core/error.hpp"
 #include "core/params.hpp"
 #include "io/input_bounds.hpp"
-#include "io/input_file.hpp"
+#include "io/history_csv.hpp"
 #include "io/scenario.hpp"
 #include "laws/concrete_law.hpp"
 #include "laws/contact_law.hpp"
@@ -46,22 +46,6 @@ struct DriverSetup {
   LinkDriverParams link;
   bool steel_link = false;  // link.material = "steel": SPEC 3.6 instead of 3.1-3.3
 };
-
-struct HistoryRow {
-  double opening;     // m, u = D - D_init
-  double tangential;  // m, s
-  double rotation;    // rad, theta
-  long line;          // in the history file
-};
-
-// A whole-string finite number, or false.
-bool parse_number(const std::string& text, double& value) {
-  if (text.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && errno != ERANGE && std::isfinite(value);
-}
 
 // ---- --set ---------------------------------------------------------------
 // --set goes through the scenario loader's schema (same keys, types and ranges
@@ -92,41 +76,6 @@ void apply_set(DriverSetup& setup, const std::string& assignment) {
   setup.concrete = params.concrete;
   setup.steel = params.steel;
   setup.link = params.link;
-}
-
-// ---- history CSV ---------------------------------------------------------
-
-std::vector<HistoryRow> read_history(const std::string& file) {
-  static const char* const kColumns[3] = {"u_m", "s_m", "theta_rad"};
-  static const char* const kUnits[3] = {"m", "m", "rad"};
-  const double limits[3] = {bounds::kMaxLength_m, bounds::kMaxLength_m, bounds::kMaxRotation_rad};
-  // The particle CSV's rule for comments, blank lines and the header (io/input_file.hpp).
-  CsvLines lines(file, bounds::kMaxHistoryCsvBytes, "history CSV", "u_m,s_m,theta_rad");
-  const std::string_view header_line = lines.header();
-  const auto header = split_csv_fields(header_line);
-  if (header.size() != 3 || header[0] != kColumns[0] || header[1] != kColumns[1] || header[2] != kColumns[2])
-    throw InputError(file, lines.header_line(), "header is " + quote_input(header_line) + "; expected u_m,s_m,theta_rad");
-
-  std::vector<HistoryRow> rows;
-  std::string_view line;
-  while (lines.next_row(line)) {
-    const auto cells = split_csv_fields(line);
-    if (cells.size() != 3)
-      throw InputError(file, lines.line(), std::to_string(cells.size()) + " cells; expected 3 (u_m,s_m,theta_rad)");
-    double values[3];
-    for (int k = 0; k < 3; ++k) {
-      if (!parse_number(std::string(cells[k]), values[k]))
-        throw InputError(file, lines.line(), std::string(kColumns[k]) + " is " + quote_input(cells[k]) +
-                                                 "; expected a finite number in " + kUnits[k]);
-      if (!(std::fabs(values[k]) <= limits[k]))
-        throw InputError(file, lines.line(), std::string(kColumns[k]) + " is " + quote_input(cells[k]) +
-                                                 ", out of range; expected a number in [-" +
-                                                 std::to_string(static_cast<long>(limits[k])) + ", " +
-                                                 std::to_string(static_cast<long>(limits[k])) + "] " + kUnits[k]);
-    }
-    rows.push_back({values[0], values[1], values[2], lines.line()});
-  }
-  return rows;
 }
 
 // ---- the driver ----------------------------------------------------------
@@ -214,7 +163,7 @@ int run_law(const LawOptions& options) {
   try {
     DriverSetup setup;
     for (const std::string& assignment : options.sets) apply_set(setup, assignment);
-    const auto rows = read_history(options.history_file);  // all input checked before any output
+    const auto rows = read_history_csv(options.history_file);  // all input checked before any output
     std::fputs(play_history(setup, rows, options.history_file).c_str(), stdout);
     std::fflush(stdout);
     return 0;

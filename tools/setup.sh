@@ -13,6 +13,7 @@ packages=(
   libbenchmark-dev            # micro-benchmarks (Google Benchmark)
   python3-vtk9                # tests read the VTK output with a real VTK reader
   python3-matplotlib python3-numpy  # PNG plots
+  clang libclang-rt-dev       # the libFuzzer harnesses of the readers (tools/fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

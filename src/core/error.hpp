@@ -40,7 +40,12 @@ inline std::string printable(std::string_view text, std::size_t max = 200) {
 }
 
 // User text in quotes, cut shorter: 'text' or 'text...'.
-inline std::string quote_input(std::string_view text, std::size_t max = 60) { return "'" + printable(text, max) + "'"; }
+inline std::string quote_input(std::string_view text, std::size_t max = 60) {
+  std::string out(1, '\'');
+  out += printable(text, max);
+  out += '\'';
+  return out;
+}
 
 class InputError : public std::runtime_error {
  public:

@@ -78,7 +78,7 @@ std::string read_input_file(const std::string& path, std::uintmax_t max_bytes, c
 CsvLines::CsvLines(const std::string& path, std::uintmax_t max_bytes, const std::string& what,
                    std::string header_text)
     : path_(path), what_(what), header_text_(std::move(header_text)), file_(open_input_file(path, max_bytes, what)) {
-  buffer_.resize(1 << 20);
+  buffer_.resize(1 << 16);  // grows (doubling) for longer lines
 }
 
 std::string_view CsvLines::header() {

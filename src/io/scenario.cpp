@@ -99,9 +99,6 @@ std::string phrase(const std::string& allowed) {
 }
 
 Interval any_number() { return {}; }
-Interval positive() { return {0.0, kInf, true, false}; }
-Interval non_negative() { return {0.0, kInf, false, false}; }
-Interval at_least(double lo) { return {lo, kInf, false, false}; }
 Interval closed_open(double lo, double hi) { return {lo, hi, false, true}; }
 Interval open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 Interval closed(double lo, double hi) { return {lo, hi, false, false}; }
