@@ -49,18 +49,24 @@ inline std::string quote_input(std::string_view text, std::size_t max = 60) {
 
 class InputError : public std::runtime_error {
  public:
+  // The message is kept printable (control bytes escaped, at most 1000
+  // characters): what() is a C string, a NUL would cut it.
   InputError(std::string file, long line, const std::string& message)
-      : std::runtime_error(message), file_(std::move(file)), line_(line) {}
+      : std::runtime_error(printable(message, 1000)), file_(std::move(file)), line_(line) {}
   const std::string& file() const { return file_; }
   long line() const { return line_; }
   // The one line main prints. A "file" starting with "--" is a command-line
   // option (--set, --mass_kg) and a negative line means none: "error: --set: ...".
-  // Control bytes are escaped and the file and message cut (each part that
+  // Control bytes are escaped and the file cut (each part of a message that
   // echoes user text is cut shorter where it is made), so this is one line.
   std::string formatted() const {
     const bool no_line = line_ < 0 || file_.rfind("--", 0) == 0;
-    return "error: " + printable(file_) + (no_line ? "" : ":" + std::to_string(line_)) + ": " +
-           printable(what(), 1000);
+    std::string out = "error: ";
+    out += printable(file_);
+    if (!no_line) out += ":" + std::to_string(line_);
+    out += ": ";
+    out += what();
+    return out;
   }
 
  private:

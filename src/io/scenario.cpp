@@ -614,10 +614,7 @@ void store_text(const Rule<Target>& rule, Target& target, const std::string& tex
 
 // --- the loader --------------------------------------------------------------------
 
-struct Origin {
-  std::string file;
-  long line = 0;
-};
+using Origin = KeyOrigin;
 
 constexpr const char* kSteps = "simulation.steps";
 constexpr const char* kDuration = "simulation.duration_s";
@@ -918,7 +915,7 @@ Scenario load(const std::string& toml_text, const std::string& file, const std::
   read_document(state, root);
   apply_sets(state, sets);
   finish(state, default_name);
-  return Scenario{std::move(state.params), file, directory};
+  return Scenario{std::move(state.params), file, directory, std::move(state.given)};
 }
 
 }  // namespace
@@ -937,6 +934,19 @@ Scenario load_scenario_text(const std::string& toml_text, const std::string& lab
 }
 
 void apply_set(Params& p, const std::string& assignment) { apply_assignment(p, assignment); }
+
+InputError Scenario::error_at(const std::vector<std::string>& keys, const std::string& message) const {
+  KeyOrigin best{file, 0};
+  bool found = false;
+  for (const auto& key : keys) {
+    const auto it = origins.find(key);
+    if (it == origins.end()) continue;
+    if (it->second.file == kSetFile) return InputError(kSetFile, 0, message);
+    if (!found || it->second.line > best.line) best = it->second;
+    found = true;
+  }
+  return InputError(best.file, best.line, message);
+}
 
 std::string describe_parameters() {
   struct Line {

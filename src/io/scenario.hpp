@@ -6,6 +6,7 @@
 // nowhere. Every user error is an InputError carrying the file and the line of
 // the offending TOML node ("--set", line 0 for an override).
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -13,10 +14,23 @@
 
 namespace demcrete {
 
+// Where a key was given: the scenario file and the line of its value, or "--set", 0.
+struct KeyOrigin {
+  std::string file;
+  long line = 0;
+};
+
+class InputError;
+
 struct Scenario {
   Params params;
   std::string file;       // the path as given, or "<embedded:NAME>"
   std::string directory;  // relative paths in the scenario are resolved against it
+  std::map<std::string, KeyOrigin> origins;  // every key given, where it was last given
+
+  // An InputError for a rule over `keys`, at the override among them if any, else
+  // at the last line among them, else at the scenario file (line 0: all defaults).
+  InputError error_at(const std::vector<std::string>& keys, const std::string& message) const;
 };
 
 // Reads and checks a scenario file, then applies the overrides in order.

@@ -31,7 +31,8 @@ class FreeRun : public PreparedRun {
       for (const Vec3& x : fcc_block(p.particles.fcc_block_m, p.particles.fcc_radius_m))
         records.push_back({x, p.particles.fcc_radius_m, p.particles.fcc_velocity_m_s, Material::Concrete, false});
       if (records.empty())
-        throw InputError(scenario.file, 0, "particles.fcc_block_m is smaller than one DE of radius particles.fcc_radius_m");
+        throw scenario.error_at({"particles.fcc_block_m", "particles.fcc_radius_m"},
+                               "particles.fcc_block_m is smaller than one DE of radius particles.fcc_radius_m");
     }
     sim_.particles.reserve(records.size());
     for (const ParticleRecord& r : records) {

@@ -143,6 +143,10 @@ printf 'u_m,s_m,theta_rad\n0,0,0\n-1e300,0,0\n' > "$WORK/far.csv"
 expect_error "law u = -1e300" ".*far.csv:3" "$DEMCRETE" law --history "$WORK/far.csv"
 [ ! -s "$WORK/stdout" ] || fail "law printed rows before refusing"
 
+# A rule over several keys is reported at the line of the last of them.
+printf '[simulation]\ntype = "impact"\n[slab]\nsize_m = [1.0, 1.0, 0.2]\n\nfixed_border_m = 0.6\n' > "$WORK/border.toml"
+expect_error "fixed border wider than the slab" ".*border.toml:6" run "$WORK/border.toml"
+
 # --- Readers: regular files under a size limit, messages short, one line ---------
 mkfifo "$WORK/fifo"
 expect_error "scenario FIFO" ".*fifo:0" timeout 10 "$DEMCRETE" run "$WORK/fifo" --quiet --out "$WORK/never"
