@@ -63,7 +63,10 @@ class InputError : public std::runtime_error {
     const bool no_line = line_ < 0 || file_.rfind("--", 0) == 0;
     std::string out = "error: ";
     out += printable(file_);
-    if (!no_line) out += ":" + std::to_string(line_);
+    if (!no_line) {
+      out += ':';
+      out += std::to_string(line_);
+    }
     out += ": ";
     out += what();
     return out;
