@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +24,8 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/params.hpp"
+#include "io/input_bounds.hpp"
+#include "io/history_csv.hpp"
 #include "io/scenario.hpp"
 #include "laws/concrete_law.hpp"
 #include "laws/contact_law.hpp"
@@ -46,28 +47,6 @@ struct DriverSetup {
   bool steel_link = false;  // link.material = "steel": SPEC 3.6 instead of 3.1-3.3
 };
 
-struct HistoryRow {
-  double opening;     // m, u = D - D_init
-  double tangential;  // m, s
-  double rotation;    // rad, theta
-};
-
-std::string trim(const std::string& text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) return "";
-  const auto last = text.find_last_not_of(" \t\r\n");
-  return text.substr(first, last - first + 1);
-}
-
-// A whole-string finite number, or false.
-bool parse_number(const std::string& text, double& value) {
-  if (text.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && errno != ERANGE && std::isfinite(value);
-}
-
 // ---- --set ---------------------------------------------------------------
 // --set goes through the scenario loader's schema (same keys, types and ranges
 // as a scenario file); link.material picks the law and is the driver's own key.
@@ -84,10 +63,10 @@ void apply_set(DriverSetup& setup, const std::string& assignment) {
       setup.steel_link = value == "steel";
       return;
     }
-    throw InputError("--set", 0, key + " = " + value + " is not a material; expected \"concrete\" or \"steel\"");
+    throw InputError("--set", 0, key + " = " + quote_input(value) + " is not a material; expected \"concrete\" or \"steel\"");
   }
   if (key.rfind("concrete.", 0) != 0 && key.rfind("steel.", 0) != 0 && key.rfind("link.", 0) != 0)
-    throw InputError("--set", 0, "unknown key '" + key + "'; the law driver accepts concrete.*, steel.* (SPEC 3.8), "
+    throw InputError("--set", 0, "unknown key " + quote_input(key) + "; the law driver accepts concrete.*, steel.* (SPEC 3.8), "
                                  "link.r1_m, link.r2_m, link.d_init_m and link.material");
   Params params;
   params.concrete = setup.concrete;
@@ -99,58 +78,13 @@ void apply_set(DriverSetup& setup, const std::string& assignment) {
   setup.link = params.link;
 }
 
-// ---- history CSV ---------------------------------------------------------
-
-std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string::size_type start = 0;
-  while (true) {
-    const auto comma = line.find(',', start);
-    cells.push_back(trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start)));
-    if (comma == std::string::npos) return cells;
-    start = comma + 1;
-  }
-}
-
-std::vector<HistoryRow> read_history(const std::string& file) {
-  std::ifstream in(file);
-  if (!in)
-    throw InputError(file, 0, "cannot open the history file; expected a readable CSV with header u_m,s_m,theta_rad");
-  static const char* const kColumns[3] = {"u_m", "s_m", "theta_rad"};
-  static const char* const kUnits[3] = {"m", "m", "rad"};
-  std::string line;
-  long line_number = 0;
-  if (!std::getline(in, line))
-    throw InputError(file, 1, "the file is empty; expected the header u_m,s_m,theta_rad");
-  ++line_number;
-  if (line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // UTF-8 byte order mark
-  const auto header = split_cells(line);
-  if (header.size() != 3 || header[0] != kColumns[0] || header[1] != kColumns[1] || header[2] != kColumns[2])
-    throw InputError(file, 1, "header is '" + trim(line) + "'; expected u_m,s_m,theta_rad");
-
-  std::vector<HistoryRow> rows;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (trim(line).empty()) continue;
-    const auto cells = split_cells(line);
-    if (cells.size() != 3)
-      throw InputError(file, line_number, std::to_string(cells.size()) +
-                                              " cells; expected 3 (u_m,s_m,theta_rad)");
-    double values[3];
-    for (int k = 0; k < 3; ++k)
-      if (!parse_number(cells[k], values[k]))
-        throw InputError(file, line_number, std::string(kColumns[k]) + " is '" + cells[k] +
-                                                "'; expected a finite number in " + kUnits[k]);
-    rows.push_back({values[0], values[1], values[2]});
-  }
-  return rows;
-}
-
 // ---- the driver ----------------------------------------------------------
 
 double clean(double x) { return x + 0.0; }  // prints -0 as 0
 
-void play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows) {
+// The whole table, or an InputError naming the row whose forces are not finite
+// (nothing is printed then).
+std::string play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows, const std::string& file) {
   const double r1 = setup.link.r1_m;
   const double r2 = setup.link.r2_m;
   const double d_init = setup.link.d_init_m > 0.0 ? setup.link.d_init_m : r1 + r2;
@@ -170,9 +104,9 @@ void play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows)
   history.flags = setup.steel_link ? kWasSteel : kWasCohesive;
   Vec3 shear = Vec3::Zero();
   Vec3 moment = Vec3::Zero();
-  HistoryRow previous{0.0, 0.0, 0.0};
+  HistoryRow previous{0.0, 0.0, 0.0, 0};
 
-  std::fputs("u_m,F_n,F_s,M,state\n", stdout);
+  std::string table = "u_m,F_n,F_s,M,state\n";
   for (const HistoryRow& row : rows) {
     const Vec3 tangential_increment = (row.tangential - previous.tangential) * tangent;
     const Vec3 rotation_increment = (row.rotation - previous.rotation) * axis;
@@ -210,18 +144,27 @@ void play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows)
         shear.setZero();  // separated: the contact and its shear history end
       }
     }
-    std::printf("%.17g,%.17g,%.17g,%.17g,%s\n", clean(row.opening), clean(normal_force),
-                clean(shear.dot(tangent)), clean(moment.dot(axis)), link_state_name(history.state));
+    const double values[4] = {row.opening, normal_force, shear.dot(tangent), moment.dot(axis)};
+    for (double v : values)
+      if (!std::isfinite(v))
+        throw InputError(file, row.line,
+                         "this row gives a non-finite force or moment; expected a history within the "
+                         "law's reach (smaller displacements, or stiffnesses within their bounds)");
+    char text[160];
+    std::snprintf(text, sizeof text, "%.17g,%.17g,%.17g,%.17g,%s\n", clean(values[0]), clean(values[1]),
+                  clean(values[2]), clean(values[3]), link_state_name(history.state));
+    table += text;
     previous = row;
   }
+  return table;
 }
 
 int run_law(const LawOptions& options) {
   try {
     DriverSetup setup;
     for (const std::string& assignment : options.sets) apply_set(setup, assignment);
-    const auto rows = read_history(options.history_file);  // all input checked before any output
-    play_history(setup, rows);
+    const auto rows = read_history_csv(options.history_file);  // all input checked before any output
+    std::fputs(play_history(setup, rows, options.history_file).c_str(), stdout);
     std::fflush(stdout);
     return 0;
   } catch (const InputError& e) {

@@ -15,6 +15,7 @@ packages=(
   python3-matplotlib python3-numpy  # PNG plots
   libhdf5-dev                 # checkpoints (HDF5)
   python3-h5py                # tests read the checkpoints with a real HDF5 reader
+  clang libclang-rt-dev       # the libFuzzer harnesses of the readers (tools/fuzz.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -34,7 +34,8 @@ class FreeRun : public PreparedRun {
       for (const Vec3& x : fcc_block(p.particles.fcc_block_m, p.particles.fcc_radius_m))
         records.push_back({x, p.particles.fcc_radius_m, p.particles.fcc_velocity_m_s, Material::Concrete, false});
       if (records.empty())
-        throw InputError(scenario.file, 0, "particles.fcc_block_m is smaller than one DE of radius particles.fcc_radius_m");
+        throw scenario.error_at({"particles.fcc_block_m", "particles.fcc_radius_m"},
+                               "particles.fcc_block_m is smaller than one DE of radius particles.fcc_radius_m");
     }
     sim_.particles.reserve(records.size());
     for (const ParticleRecord& r : records) {
@@ -49,8 +50,6 @@ class FreeRun : public PreparedRun {
       wall.tan_friction = std::tan(deg_to_rad(w.friction_deg));
       sim_.walls.push_back(wall);
     }
-    if (p.simulation.steps <= 0 && p.simulation.duration_s <= 0.0)
-      throw InputError(scenario.file, 0, "simulation.steps or simulation.duration_s is required (> 0) for type \"free\"");
   }
 
   nlohmann::json run(const RunSettings& settings) override {
@@ -85,7 +84,7 @@ std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario) {
   if (type == "tension") return prepare_tension(scenario);
   if (type == "impact") return prepare_impact(scenario);
   throw InputError(scenario.file, 0,
-                   "simulation.type \"" + type + "\" is not available yet; available: \"free\", \"impact\", \"uniaxial\", \"hydrostatic\", \"tension\"");
+                   "internal: simulation.type \"" + type + "\" has no runner");
 }
 
 }  // namespace demcrete

@@ -13,6 +13,8 @@
 
 #include "analysis/link_statistics.hpp"
 #include "io/atomic_file.hpp"
+#include "core/error.hpp"
+#include "io/input_bounds.hpp"
 #include "io/vtk.hpp"
 #include "scenario/interrupt.hpp"
 
@@ -100,10 +102,42 @@ void add_standard_outputs(LoopControl& control, bool with_links, LinkSampleHook 
 
 std::int64_t steps_for(const SimulationParams& p, double dt) {
   if (p.steps > 0) return p.steps;
-  return static_cast<std::int64_t>(std::ceil(p.duration_s / dt - 1e-9));
+  // In double first: duration_s / dt may exceed any integer, or round to 0 steps.
+  const double steps = std::ceil(p.duration_s / dt - 1e-9);
+  if (!(steps >= 1.0 && steps <= static_cast<double>(bounds::kMaxSteps)))
+    throw InputError("simulation.duration_s", -1,
+                     fmt::format("{:g} s at the time step dt = {:g} s is {:g} steps; expected a duration of 1 to "
+                                 "{} steps (or simulation.steps)",
+                                 p.duration_s, dt, steps + 0.0, bounds::kMaxSteps));
+  return static_cast<std::int64_t>(steps);
 }
 
 namespace {
+
+// The first non-finite value of the state (DEs, then walls, then bodies), in
+// words, or "" when every value is finite. Read at samples only: it changes no
+// bit of a run, and costs one pass over the DEs per series row.
+std::string non_finite_state(const Simulation& sim) {
+  const auto finite = [](const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); };
+  const auto shown = [](const Vec3& v) { return fmt::format("({:g}, {:g}, {:g})", v.x(), v.y(), v.z()); };
+  const ParticleStore& P = sim.particles;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!finite(P.position[i])) return fmt::format("DE {} position {} m", i, shown(P.position[i]));
+    if (!finite(P.velocity[i])) return fmt::format("DE {} velocity {} m/s", i, shown(P.velocity[i]));
+    if (!finite(P.angular_velocity[i]))
+      return fmt::format("DE {} angular velocity {} rad/s", i, shown(P.angular_velocity[i]));
+  }
+  for (std::size_t w = 0; w < sim.walls.size(); ++w)
+    if (!finite(sim.walls[w].point) || !finite(sim.walls[w].force))
+      return fmt::format("wall {} force {} N", w, shown(sim.walls[w].force));
+  for (std::size_t b = 0; b < sim.bodies.size(); ++b) {
+    const RigidBody& body = sim.bodies[b];
+    if (!finite(body.position) || !finite(body.velocity) || !finite(body.angular_velocity))
+      return fmt::format("body {} velocity {} m/s", b, shown(body.velocity));
+  }
+  if (!std::isfinite(sim.kinetic_energy())) return "kinetic energy not finite";
+  return "";
+}
 
 std::string format_duration(double s) {
   if (!std::isfinite(s)) return "?";
@@ -202,6 +236,13 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
   std::ofstream series = open_series(out / "series.csv", control, restart ? &record : nullptr);
   if (vtk) fs::create_directories(out / "vtk");
 
+  std::string diverged;  // set by a sample that finds a non-finite state
+  const auto stop_if_diverged = [&]() {
+    if (diverged.empty()) return;
+    if (settings.progress) std::fprintf(stderr, "\r%100s\r", "");
+    throw DivergedError(fmt::format("step {}, t = {:.6g} s: {}; the files written so far are kept in {}",
+                                    sim.step_count, sim.time, diverged, settings.out_dir));
+  };
   auto sample = [&]() {
     ScopedPhase timer(sim.timers, Phase::Output);
     char cell[32];
@@ -215,6 +256,7 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
     const double error = sim.energy_snapshot().balance_error();
     result.max_abs_balance_error = std::max(result.max_abs_balance_error, std::fabs(error));
     result.final_balance_error = error;
+    diverged = non_finite_state(sim);
   };
   // Every file whole, then renamed: a run killed at any moment leaves each one valid.
   auto atomically = [](const fs::path& file, auto&& write) {
@@ -260,19 +302,27 @@ LoopResult run_loop(Simulation& sim, const LoopControl& control, const RunSettin
   if (!restart) {
     sample();
     if (vtk) snapshot();
+    stop_if_diverged();
   }
   const SimulationParams& sp = sim.params.simulation;
   const std::int64_t first_step = sim.step_count;
   Progress progress(settings, control.steps, first_step);
   progress.start_at(sim.step_count - record.loop_first_step);
   for (std::int64_t s = sim.step_count - record.loop_first_step + 1; s <= control.steps; ++s) {
-    sim.step();
+    try {
+      sim.step();
+    } catch (const DivergedError& e) {  // a step that cannot go on (no cell for a NaN position)
+      sample();
+      if (diverged.empty()) diverged = e.what();
+      stop_if_diverged();
+    }
     const bool last = s == control.steps;
     bool stop = false;
     if (control.observe) control.observe(sim);
     if (control.stop) stop = control.stop(sim, result.stop_reason);
     if (s % control.series_every == 0 || last || stop) sample();
     if (vtk && (s % control.vtk_every == 0 || last || stop)) snapshot();
+    stop_if_diverged();  // before any checkpoint: a checkpoint never holds a diverged state
     // A checkpoint after a whole step (none after the last: the run is complete).
     const int signal = interrupt_signal();
     const bool due = signal != 0 || (sp.checkpoint_every_steps > 0 && s % sp.checkpoint_every_steps == 0) ||
