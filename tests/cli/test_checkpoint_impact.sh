@@ -39,7 +39,7 @@ stop_and_restart() {  # signal threads_before threads_after
   local pid=$!
   for _ in $(seq 1500); do [ -e "$dir/checkpoint-0.h5" ] && break; sleep 0.02; done
   [ -e "$dir/checkpoint-0.h5" ] || fail "SIG$1: no checkpoint written"
-  sleep "$((RANDOM % 3)).$((RANDOM % 10))"
+  sleep "0.$((RANDOM % 3))$((RANDOM % 10))"  # 0 to 0.29 s: the run lasts about 2 s on an idle 2-core machine
   kill "-$1" "$pid" || fail "SIG$1: the run ended before the signal"
   wait "$pid" || true
   "$DEMCRETE" run --restart "$dir" --threads "$3" --quiet > /dev/null || fail "SIG$1: restart failed"
