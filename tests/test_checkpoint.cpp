@@ -50,6 +50,16 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+// Field by field: LinkHistory has a padding byte, whose content is not state.
+bool same_bits(const std::vector<LinkHistory>& a, const std::vector<LinkHistory>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!same_bits(a[k].d_init, b[k].d_init) || !same_bits(a[k].max_closure, b[k].max_closure) ||
+        !same_bits(a[k].max_opening, b[k].max_opening) || a[k].state != b[k].state || a[k].flags != b[k].flags ||
+        a[k].kind != b[k].kind)
+      return false;
+  return true;
+}
 
 std::string temporary_file(const std::string& name) {
   return (std::filesystem::temp_directory_path() / (name + "-" + std::to_string(getpid()) + ".h5")).string();
