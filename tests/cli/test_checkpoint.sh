@@ -5,28 +5,7 @@
 # checkpoint, one from another version, or none: one error line, exit 2.
 source "$(dirname "$0")/common.sh"
 write_block_scenario() {  # file steps
-  cat > "$1" <<TOML
-[simulation]
-type = "free"
-name = "block"
-steps = $2
-damping = 0.05
-cohesive = true
-series_every = 10
-vtk_every = 200
-checkpoint_every_steps = 50
-[particles]
-fcc_block_m = [0.06, 0.06, 0.06]
-fcc_radius_m = 0.005
-fcc_velocity_m_s = [0.0, 0.0, -10.0]
-[[walls]]
-point_m = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-[[walls]]
-point_m = [0.0, 0.0, 0.062]
-normal = [0.0, 0.0, -1.0]
-velocity_m_s = [0.0, 0.0, -10.0]
-TOML
+  sed "s/^steps = .*/steps = $2/" "$SRC/tests/data/bonded-block.toml" > "$1"
 }
 write_block_scenario "$WORK/block.toml" 4000
 export DEMCRETE_TOOLS="$WORK/no-tools"  # no plots: not what is tested here, and slow

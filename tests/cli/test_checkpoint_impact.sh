@@ -5,30 +5,10 @@
 # series.csv, damage.csv and the final sections identical to the bit with the
 # run never stopped.
 source "$(dirname "$0")/common.sh"
-cat > "$WORK/small.toml" <<'TOML'
-[simulation]
-type = "impact"
-name = "small-impact"
-duration_s = 0.0002
-damping = 0.1
-vtk_every = 200
-checkpoint_every_steps = 50
-[slab]
-size_m = [0.4, 0.4, 0.1]
-fixed_border_m = 0.05
-[rebar]
-bars_per_layer = 6
-des_per_bar = 36
-cover_m = 0.012
-[packing]
-r_min_m = 0.008
-r_max_m = 0.016
-[missile]
-mass_kg = 2.0
-diameter_m = 0.1
-velocity_m_s = 150.0
-standoff_m = 0.002
-TOML
+# The shared small impact, stopped earlier, sampled by default, checkpointed often.
+sed -e 's/^duration_s = .*/duration_s = 0.0002/' -e '/^series_every = /d' -e 's/^vtk_every = .*/vtk_every = 200/' \
+    -e 's/^damping = 0.1$/damping = 0.1\ncheckpoint_every_steps = 50/' "$SRC/tests/data/small-impact.toml" > "$WORK/small.toml"
+grep -q "^checkpoint_every_steps = 50" "$WORK/small.toml" || fail "the scenario was not derived"
 export DEMCRETE_CACHE="$WORK/cache"
 export DEMCRETE_TOOLS="$WORK/no-tools"  # no plots: not what is tested here, and slow
 "$DEMCRETE" run "$WORK/small.toml" --out "$WORK/ref" --threads 2 --quiet > /dev/null || fail "reference run"

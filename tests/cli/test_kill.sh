@@ -7,28 +7,8 @@
 # (default 30) sets how many kills in all.
 source "$(dirname "$0")/common.sh"
 target=${KILLS:-30}
-cat > "$WORK/block.toml" <<'TOML'
-[simulation]
-type = "free"
-name = "block"
-steps = 3000
-damping = 0.05
-cohesive = true
-series_every = 10
-vtk_every = 250
-checkpoint_every_steps = 20
-[particles]
-fcc_block_m = [0.06, 0.06, 0.06]
-fcc_radius_m = 0.005
-fcc_velocity_m_s = [0.0, 0.0, -10.0]
-[[walls]]
-point_m = [0.0, 0.0, 0.0]
-normal = [0.0, 0.0, 1.0]
-[[walls]]
-point_m = [0.0, 0.0, 0.062]
-normal = [0.0, 0.0, -1.0]
-velocity_m_s = [0.0, 0.0, -10.0]
-TOML
+sed -e 's/^steps = .*/steps = 3000/' -e 's/^vtk_every = .*/vtk_every = 250/' \
+  -e 's/^checkpoint_every_steps = .*/checkpoint_every_steps = 20/' "$SRC/tests/data/bonded-block.toml" > "$WORK/block.toml"
 # No plots (their tools are not found): a kill while the plots are drawn would
 # hit a run already complete, and the kills are for the time loop.
 export DEMCRETE_TOOLS="$WORK/no-tools"
