@@ -318,6 +318,14 @@ void column(Io& io, const std::string& name, Objects& objects, Get get, Set set)
   }
 }
 
+// The same for a field stored as it is (a copy in and out, so that a field of
+// the packed LinkHistory is never bound to a reference).
+template <class T, class Io, class Objects, class Struct, class Field>
+void column(Io& io, const std::string& name, Objects& objects, Field Struct::*field) {
+  column<T>(io, name, objects, [field](const Struct& o) { return o.*field; },
+            [field](Struct& o, const T& v) { o.*field = static_cast<Field>(v); });
+}
+
 template <class Io, class Ledger>
 void ledger(Io& io, const std::string& g, Ledger& e) {
   io.scalar(g + "/damping", e.damping);
@@ -419,16 +427,12 @@ struct CheckpointAccess {
     io.values("interactions/first", S.first);
     io.values("interactions/second", S.second);
     // LinkHistory is packed: copied field by field.
-    column<double>(io, "interactions/d_init", S.history, [](const LinkHistory& h) { return h.d_init; },
-                   [](LinkHistory& h, double v) { h.d_init = v; });
-    column<double>(io, "interactions/max_closure", S.history, [](const LinkHistory& h) { return h.max_closure; },
-                   [](LinkHistory& h, double v) { h.max_closure = v; });
-    column<double>(io, "interactions/max_opening", S.history, [](const LinkHistory& h) { return h.max_opening; },
-                   [](LinkHistory& h, double v) { h.max_opening = v; });
+    column<double>(io, "interactions/d_init", S.history, &LinkHistory::d_init);
+    column<double>(io, "interactions/max_closure", S.history, &LinkHistory::max_closure);
+    column<double>(io, "interactions/max_opening", S.history, &LinkHistory::max_opening);
     column<std::uint8_t>(io, "interactions/state", S.history, [](const LinkHistory& h) { return static_cast<std::uint8_t>(h.state); },
                          [](LinkHistory& h, std::uint8_t v) { h.state = static_cast<LinkState>(v); });
-    column<std::uint8_t>(io, "interactions/flags", S.history, [](const LinkHistory& h) { return h.flags; },
-                         [](LinkHistory& h, std::uint8_t v) { h.flags = v; });
+    column<std::uint8_t>(io, "interactions/flags", S.history, &LinkHistory::flags);
     column<std::uint8_t>(io, "interactions/kind", S.history, [](const LinkHistory& h) { return static_cast<std::uint8_t>(h.kind); },
                          [](LinkHistory& h, std::uint8_t v) { h.kind = static_cast<InteractionKind>(v); });
     io.values("interactions/shear_force", S.shear_force);
@@ -437,71 +441,51 @@ struct CheckpointAccess {
     io.values("apart_wake/level", sim.apart_wake_);
 
     auto& W = sim.walls;
-    column<Vec3>(io, "walls/point", W, [](const Wall& w) { return w.point; }, [](Wall& w, const Vec3& v) { w.point = v; });
-    column<Vec3>(io, "walls/normal", W, [](const Wall& w) { return w.normal; }, [](Wall& w, const Vec3& v) { w.normal = v; });
-    column<Vec3>(io, "walls/velocity", W, [](const Wall& w) { return w.velocity; },
-                 [](Wall& w, const Vec3& v) { w.velocity = v; });
-    column<double>(io, "walls/tan_friction", W, [](const Wall& w) { return w.tan_friction; },
-                   [](Wall& w, double v) { w.tan_friction = v; });
-    column<Vec3>(io, "walls/force", W, [](const Wall& w) { return w.force; }, [](Wall& w, const Vec3& v) { w.force = v; });
+    column<Vec3>(io, "walls/point", W, &Wall::point);
+    column<Vec3>(io, "walls/normal", W, &Wall::normal);
+    column<Vec3>(io, "walls/velocity", W, &Wall::velocity);
+    column<double>(io, "walls/tan_friction", W, &Wall::tan_friction);
+    column<Vec3>(io, "walls/force", W, &Wall::force);
     io.values("walls/point_at_build", sim.wall_point_at_build_);
 
     auto& B = sim.bodies;
     using Body = RigidBody;
-    column<double>(io, "bodies/mass", B, [](const Body& b) { return b.mass; }, [](Body& b, double v) { b.mass = v; });
-    column<Vec3>(io, "bodies/inertia_body", B, [](const Body& b) { return b.inertia_body; },
-                 [](Body& b, const Vec3& v) { b.inertia_body = v; });
-    column<Vec3>(io, "bodies/position", B, [](const Body& b) { return b.position; },
-                 [](Body& b, const Vec3& v) { b.position = v; });
-    column<Vec3>(io, "bodies/velocity", B, [](const Body& b) { return b.velocity; },
-                 [](Body& b, const Vec3& v) { b.velocity = v; });
-    column<Vec3>(io, "bodies/angular_velocity", B, [](const Body& b) { return b.angular_velocity; },
-                 [](Body& b, const Vec3& v) { b.angular_velocity = v; });
+    column<double>(io, "bodies/mass", B, &Body::mass);
+    column<Vec3>(io, "bodies/inertia_body", B, &Body::inertia_body);
+    column<Vec3>(io, "bodies/position", B, &Body::position);
+    column<Vec3>(io, "bodies/velocity", B, &Body::velocity);
+    column<Vec3>(io, "bodies/angular_velocity", B, &Body::angular_velocity);
     using Quat = std::array<double, 4>;  // w, x, y, z
     column<Quat>(io, "bodies/orientation_wxyz", B,
                  [](const Body& b) { return Quat{b.orientation.w(), b.orientation.x(), b.orientation.y(), b.orientation.z()}; },
                  [](Body& b, const Quat& q) { b.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]); });
-    column<Vec3>(io, "bodies/force", B, [](const Body& b) { return b.force; }, [](Body& b, const Vec3& v) { b.force = v; });
-    column<Vec3>(io, "bodies/torque", B, [](const Body& b) { return b.torque; }, [](Body& b, const Vec3& v) { b.torque = v; });
+    column<Vec3>(io, "bodies/force", B, &Body::force);
+    column<Vec3>(io, "bodies/torque", B, &Body::torque);
     column<std::uint8_t>(io, "bodies/fixed", B, [](const Body& b) { return b.fixed; },
                          [](Body& b, std::uint8_t v) { b.fixed = v != 0; });
     column<std::uint8_t>(io, "bodies/nose", B, [](const Body& b) { return static_cast<std::uint8_t>(b.nose); },
                          [](Body& b, std::uint8_t v) { b.nose = static_cast<NoseShape>(v); });
-    column<double>(io, "bodies/radius", B, [](const Body& b) { return b.radius; }, [](Body& b, double v) { b.radius = v; });
-    column<double>(io, "bodies/tail_z", B, [](const Body& b) { return b.tail_z; }, [](Body& b, double v) { b.tail_z = v; });
-    column<double>(io, "bodies/nose_base_z", B, [](const Body& b) { return b.nose_base_z; },
-                   [](Body& b, double v) { b.nose_base_z = v; });
-    column<double>(io, "bodies/tan_friction", B, [](const Body& b) { return b.tan_friction; },
-                   [](Body& b, double v) { b.tan_friction = v; });
+    column<double>(io, "bodies/radius", B, &Body::radius);
+    column<double>(io, "bodies/tail_z", B, &Body::tail_z);
+    column<double>(io, "bodies/nose_base_z", B, &Body::nose_base_z);
+    column<double>(io, "bodies/tan_friction", B, &Body::tan_friction);
     io.values("bodies_at_build/position", sim.body_position_at_build_);
     io.values("bodies_at_build/rotation_since_build", sim.body_rotation_since_build_);
 
     auto& C = sim.body_contacts;
     using Contact = BodyContact;
-    column<std::uint32_t>(io, "body_contacts/body", C, [](const Contact& c) { return c.body; },
-                          [](Contact& c, std::uint32_t v) { c.body = v; });
-    column<std::uint32_t>(io, "body_contacts/particle", C, [](const Contact& c) { return c.particle; },
-                          [](Contact& c, std::uint32_t v) { c.particle = v; });
-    column<Vec3>(io, "body_contacts/shear", C, [](const Contact& c) { return c.shear; },
-                 [](Contact& c, const Vec3& v) { c.shear = v; });
-    column<Vec3>(io, "body_contacts/force_on_particle", C, [](const Contact& c) { return c.force_on_particle; },
-                 [](Contact& c, const Vec3& v) { c.force_on_particle = v; });
-    column<Vec3>(io, "body_contacts/torque_on_particle", C, [](const Contact& c) { return c.torque_on_particle; },
-                 [](Contact& c, const Vec3& v) { c.torque_on_particle = v; });
-    column<Vec3>(io, "body_contacts/contact_point", C, [](const Contact& c) { return c.contact_point; },
-                 [](Contact& c, const Vec3& v) { c.contact_point = v; });
-    column<double>(io, "body_contacts/normal_force", C, [](const Contact& c) { return c.normal_force; },
-                   [](Contact& c, double v) { c.normal_force = v; });
-    column<double>(io, "body_contacts/dissipated", C, [](const Contact& c) { return c.dissipated; },
-                   [](Contact& c, double v) { c.dissipated = v; });
-    column<double>(io, "body_contacts/plastic", C, [](const Contact& c) { return c.plastic; },
-                   [](Contact& c, double v) { c.plastic = v; });
-    column<double>(io, "body_contacts/stored", C, [](const Contact& c) { return c.stored; },
-                   [](Contact& c, double v) { c.stored = v; });
-    column<double>(io, "body_contacts/overlap", C, [](const Contact& c) { return c.overlap; },
-                   [](Contact& c, double v) { c.overlap = v; });
-    column<double>(io, "body_contacts/max_closure", C, [](const Contact& c) { return c.max_closure; },
-                   [](Contact& c, double v) { c.max_closure = v; });
+    column<std::uint32_t>(io, "body_contacts/body", C, &Contact::body);
+    column<std::uint32_t>(io, "body_contacts/particle", C, &Contact::particle);
+    column<Vec3>(io, "body_contacts/shear", C, &Contact::shear);
+    column<Vec3>(io, "body_contacts/force_on_particle", C, &Contact::force_on_particle);
+    column<Vec3>(io, "body_contacts/torque_on_particle", C, &Contact::torque_on_particle);
+    column<Vec3>(io, "body_contacts/contact_point", C, &Contact::contact_point);
+    column<double>(io, "body_contacts/normal_force", C, &Contact::normal_force);
+    column<double>(io, "body_contacts/dissipated", C, &Contact::dissipated);
+    column<double>(io, "body_contacts/plastic", C, &Contact::plastic);
+    column<double>(io, "body_contacts/stored", C, &Contact::stored);
+    column<double>(io, "body_contacts/overlap", C, &Contact::overlap);
+    column<double>(io, "body_contacts/max_closure", C, &Contact::max_closure);
     column<std::uint8_t>(io, "body_contacts/state", C, [](const Contact& c) { return static_cast<std::uint8_t>(c.state); },
                          [](Contact& c, std::uint8_t v) { c.state = static_cast<LinkState>(v); });
 
