@@ -318,12 +318,22 @@ void column(Io& io, const std::string& name, Objects& objects, Get get, Set set)
   }
 }
 
-// The same for a field stored as it is (a copy in and out, so that a field of
-// the packed LinkHistory is never bound to a reference).
+// The same for a field stored as it is. The bytes are copied in and out: a
+// field of the packed LinkHistory may sit at an address its type does not
+// align, which a typed load through a pointer to member would assume.
 template <class T, class Io, class Objects, class Struct, class Field>
 void column(Io& io, const std::string& name, Objects& objects, Field Struct::*field) {
-  column<T>(io, name, objects, [field](const Struct& o) { return o.*field; },
-            [field](Struct& o, const T& v) { o.*field = static_cast<Field>(v); });
+  column<T>(
+      io, name, objects,
+      [field](const Struct& o) {
+        Field value;
+        std::memcpy(&value, &(o.*field), sizeof value);
+        return value;
+      },
+      [field](Struct& o, const T& v) {
+        const Field value = static_cast<Field>(v);
+        std::memcpy(&(o.*field), &value, sizeof value);
+      });
 }
 
 template <class Io, class Ledger>
