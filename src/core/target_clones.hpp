@@ -5,8 +5,8 @@
 // and in a DEMCRETE_NATIVE build (-march=native), which is compiled for one
 // processor anyway: there, a kernel's helpers (its lambdas) carry the native
 // target, which is not a subset of "arch=x86-64-v3" or "-v4", so GCC cannot
-// inline them into the clones; the calls left in the loop stop it from being
-// vectorised, and the force phase took 1.7 times as long (docs/performance.md).
+// inline them into the clones, and the calls left in the loop would stop it
+// from being vectorised (docs/performance.md, The native build).
 #pragma once
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__SANITIZE_ADDRESS__) && \
