@@ -318,21 +318,31 @@ void column(Io& io, const std::string& name, Objects& objects, Get get, Set set)
   }
 }
 
-// The same for a field stored as it is. The bytes are copied in and out: a
-// field of the packed LinkHistory may sit at an address its type does not
-// align, which a typed load through a pointer to member would assume.
+// The same for a field stored as it is. A plain field is copied by its bytes:
+// a field of the packed LinkHistory may sit at an address its type does not
+// align, which a typed load through a pointer to member would assume. Class
+// fields (the Vec3 of walls and bodies, in structs that are not packed) are
+// assigned.
 template <class T, class Io, class Objects, class Struct, class Field>
 void column(Io& io, const std::string& name, Objects& objects, Field Struct::*field) {
   column<T>(
       io, name, objects,
       [field](const Struct& o) {
-        Field value;
-        std::memcpy(&value, &(o.*field), sizeof value);
-        return value;
+        if constexpr (std::is_trivially_copyable_v<Field>) {
+          Field value;
+          std::memcpy(&value, &(o.*field), sizeof value);
+          return value;
+        } else {
+          return o.*field;
+        }
       },
       [field](Struct& o, const T& v) {
         const Field value = static_cast<Field>(v);
-        std::memcpy(&(o.*field), &value, sizeof value);
+        if constexpr (std::is_trivially_copyable_v<Field>) {
+          std::memcpy(&(o.*field), &value, sizeof value);
+        } else {
+          o.*field = value;
+        }
       });
 }
 
