@@ -1,5 +1,6 @@
 // demcrete run [SCENARIO.toml] [--out DIR] [--set KEY=VALUE]... [--threads N] [--quiet]  (SPEC 7)
 // demcrete run --restart DIR [--threads N] [--quiet]: continues a stopped run from its checkpoint.
+// demcrete run --check [SCENARIO.toml] [--set KEY=VALUE]...: the run's checks of its input, nothing more.
 #include <omp.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -39,6 +40,7 @@ struct RunOptions {
   int threads = 0;
   bool quiet = false;
   bool keys = false;
+  bool check = false;  // validate only: nothing packed, no folder claimed, nothing written
   std::string restart;  // a run folder (or one of its checkpoint files) to continue
 };
 
@@ -119,6 +121,13 @@ int run(const RunOptions& o) {
         restart ? load_scenario_source(source.text, source.file, source.directory, source.default_name, source.sets)
         : o.scenario.empty() ? load_scenario_text(default_scenario_toml(), default_scenario_label(), ".", o.sets)
                              : load_scenario_file(o.scenario, o.sets);
+    if (o.check) {
+      // Every check of the input that needs no packing, then stop: no folder, no lock.
+      check_run(scenario);
+      std::printf("ok: %s (type %s, name %s)\n", scenario.file.c_str(), scenario.params.simulation.type.c_str(),
+                  scenario.params.simulation.name.c_str());
+      return 0;
+    }
     if (!restart) source = scenario_source(o);
     const int threads = o.threads > 0 ? o.threads : scenario.params.simulation.threads;
     if (threads > 0) omp_set_num_threads(threads);
@@ -201,6 +210,9 @@ void add_run_command(CLI::App& app, int& status) {
   cmd->add_flag("--quiet", options->quiet, "No progress line, no end-of-run report");
   cmd->add_option("--restart", options->restart,
                   "Continue the stopped run in this folder from its latest checkpoint (checkpoint-0.h5, checkpoint-1.h5)");
+  cmd->add_flag("--check", options->check,
+                "Check the scenario and its --set overrides as the run would, build and write nothing, and exit "
+                "(0: ok, 2: the run's error line)");
   cmd->add_flag("--keys", options->keys, "List every scenario key with its type, default and range, and exit");
   cmd->callback([options, &status]() { status = run(*options); });
 }

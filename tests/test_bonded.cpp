@@ -255,5 +255,21 @@ TEST(Bonded, CompressionPulseTravelsAtBarWaveSpeed) {
                                                    << c_measured << " vs " << c_expected << " m/s";
 }
 
+// An edge of one diameter holds one DE, a hair less holds none, on any axis; and
+// the test without placing agrees with the placed block.
+TEST(Lattice, FccBlockHoldsOneIffAnEdgeTakesADiameter) {
+  const double r = 0.005;
+  EXPECT_TRUE(fcc_block_holds_one({2 * r, 2 * r, 2 * r}, r));
+  EXPECT_EQ(fcc_block({2 * r, 2 * r, 2 * r}, r).size(), 1u);
+  for (int d = 0; d < 3; ++d) {
+    std::array<double, 3> size{0.06, 0.06, 0.06};
+    size[d] = 2 * r * (1 - 1e-6);
+    EXPECT_FALSE(fcc_block_holds_one(size, r)) << "axis " << d;
+    EXPECT_TRUE(fcc_block(size, r).empty()) << "axis " << d;
+  }
+  for (const double edge : {0.0099, 0.01, 0.0101, 0.02, 0.06})
+    EXPECT_EQ(fcc_block_holds_one({0.06, edge, 0.06}, r), !fcc_block({0.06, edge, 0.06}, r).empty()) << edge;
+}
+
 }  // namespace
 }  // namespace demcrete

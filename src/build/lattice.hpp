@@ -12,4 +12,7 @@ namespace demcrete {
 // touching: cell edge 2 sqrt(2) R) whose spheres lie inside [0, size]^3.
 std::vector<Vec3> fcc_block(const std::array<double, 3>& size_m, double radius_m);
 
+// Whether fcc_block(size_m, radius_m) holds at least one sphere, without placing any.
+bool fcc_block_holds_one(const std::array<double, 3>& size_m, double radius_m);
+
 }  // namespace demcrete

@@ -22,6 +22,15 @@ void write_final_csv(const std::string& path, const Simulation& sim) {
 
 namespace {
 
+// An FCC block holds at least one DE (the one at (R, R, R): every other lattice
+// point lies further out on each axis) when each edge takes a diameter.
+void check_fcc_block(const Scenario& scenario) {
+  const ParticlesParams& pp = scenario.params.particles;
+  if (!fcc_block_holds_one(pp.fcc_block_m, pp.fcc_radius_m))
+    throw scenario.error_at({"particles.fcc_block_m", "particles.fcc_radius_m"},
+                            "particles.fcc_block_m is smaller than one DE of radius particles.fcc_radius_m");
+}
+
 class FreeRun : public PreparedRun {
  public:
   explicit FreeRun(const Scenario& scenario) {
@@ -31,11 +40,9 @@ class FreeRun : public PreparedRun {
     if (!p.particles.file.empty()) {
       records = read_particles_csv(p.particles.file);
     } else {
+      check_fcc_block(scenario);
       for (const Vec3& x : fcc_block(p.particles.fcc_block_m, p.particles.fcc_radius_m))
         records.push_back({x, p.particles.fcc_radius_m, p.particles.fcc_velocity_m_s, Material::Concrete, false});
-      if (records.empty())
-        throw scenario.error_at({"particles.fcc_block_m", "particles.fcc_radius_m"},
-                               "particles.fcc_block_m is smaller than one DE of radius particles.fcc_radius_m");
     }
     sim_.particles.reserve(records.size());
     for (const ParticleRecord& r : records) {
@@ -75,6 +82,23 @@ class FreeRun : public PreparedRun {
 }  // namespace
 
 std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario) { return std::make_unique<FreeRun>(scenario); }
+
+void check_run(const Scenario& scenario) {
+  const std::string& type = scenario.params.simulation.type;
+  if (type == "free") {
+    // The particle file is read whole, each row checked; an FCC block is not placed.
+    if (!scenario.params.particles.file.empty())
+      read_particles_csv(scenario.params.particles.file);
+    else
+      check_fcc_block(scenario);
+  } else if (type == "impact") {
+    check_impact(scenario);
+  } else if (type == "tension") {
+    check_tension(scenario);
+  } else if (type != "uniaxial" && type != "hydrostatic") {
+    throw InputError(scenario.file, 0, "internal: simulation.type \"" + type + "\" has no runner");
+  }
+}
 
 std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario) {
   const std::string& type = scenario.params.simulation.type;

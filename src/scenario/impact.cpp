@@ -19,6 +19,33 @@
 
 namespace demcrete {
 
+// The slab's geometry against the missile, the packing and the rebar: refused
+// before the slab is packed (and by `demcrete run --check`).
+void check_impact(const Scenario& scenario) {
+  const Params& p = scenario.params;
+  const SlabParams& slab = p.slab;
+  const double lx = slab.size_m[0], ly = slab.size_m[1], h = slab.size_m[2];
+  if (2.0 * slab.fixed_border_m >= std::min(lx, ly))
+    throw scenario.error_at({"slab.fixed_border_m", "slab.size_m"}, fmt::format("slab.fixed_border_m = {} leaves no free slab between the fixed borders of a "
+                                          "{} x {} m slab; expected < {}", slab.fixed_border_m, lx, ly,
+                                          0.5 * std::min(lx, ly)));
+  if (p.missile.diameter_m >= std::min(lx, ly) - 2.0 * slab.fixed_border_m)
+    throw scenario.error_at({"missile.diameter_m", "slab.size_m", "slab.fixed_border_m"}, fmt::format("missile.diameter_m = {} is not smaller than the free part of the slab "
+                                          "({} m between the fixed borders)", p.missile.diameter_m,
+                                          std::min(lx, ly) - 2.0 * slab.fixed_border_m));
+  if (h < 4.0 * p.packing.r_max_m)
+    throw scenario.error_at({"slab.size_m", "packing.r_max_m"}, fmt::format("slab.size_m thickness {} m is under 4 packing.r_max_m", h));
+  if (p.rebar.enabled) {
+    const RebarParams& rb = p.rebar;
+    if (2.0 * rb.bar_radius_m * rb.des_per_bar > std::min(lx, ly))
+      throw scenario.error_at({"rebar.des_per_bar", "rebar.bar_radius_m", "slab.size_m"}, fmt::format("rebar bars of {} DEs of radius {} m are {} m long, longer than the slab",
+                                            rb.des_per_bar, rb.bar_radius_m, 2.0 * rb.bar_radius_m * rb.des_per_bar));
+    if (rb.cover_m + 4.0 * rb.bar_radius_m > 0.5 * h)
+      throw scenario.error_at({"rebar.cover_m", "rebar.bar_radius_m", "slab.size_m"}, fmt::format("rebar.cover_m + two bar diameters ({} m) exceed half the slab thickness",
+                                            rb.cover_m + 4.0 * rb.bar_radius_m));
+  }
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -38,31 +65,12 @@ constexpr double kRebarSegmentOverSphere = 1.5;
 class ImpactRun : public PreparedRun {
  public:
   explicit ImpactRun(const Scenario& scenario) {
+    check_impact(scenario);
     sim_.params = scenario.params;
     Params& p = sim_.params;
     p.simulation.cohesive = true;
     const SlabParams& slab = p.slab;
     const double lx = slab.size_m[0], ly = slab.size_m[1], h = slab.size_m[2];
-    if (2.0 * slab.fixed_border_m >= std::min(lx, ly))
-      throw scenario.error_at({"slab.fixed_border_m", "slab.size_m"}, fmt::format("slab.fixed_border_m = {} leaves no free slab between the fixed borders of a "
-                                            "{} x {} m slab; expected < {}", slab.fixed_border_m, lx, ly,
-                                            0.5 * std::min(lx, ly)));
-    if (p.missile.diameter_m >= std::min(lx, ly) - 2.0 * slab.fixed_border_m)
-      throw scenario.error_at({"missile.diameter_m", "slab.size_m", "slab.fixed_border_m"}, fmt::format("missile.diameter_m = {} is not smaller than the free part of the slab "
-                                            "({} m between the fixed borders)", p.missile.diameter_m,
-                                            std::min(lx, ly) - 2.0 * slab.fixed_border_m));
-    if (h < 4.0 * p.packing.r_max_m)
-      throw scenario.error_at({"slab.size_m", "packing.r_max_m"}, fmt::format("slab.size_m thickness {} m is under 4 packing.r_max_m", h));
-    if (p.rebar.enabled) {
-      const RebarParams& rb = p.rebar;
-      if (2.0 * rb.bar_radius_m * rb.des_per_bar > std::min(lx, ly))
-        throw scenario.error_at({"rebar.des_per_bar", "rebar.bar_radius_m", "slab.size_m"}, fmt::format("rebar bars of {} DEs of radius {} m are {} m long, longer than the slab",
-                                              rb.des_per_bar, rb.bar_radius_m, 2.0 * rb.bar_radius_m * rb.des_per_bar));
-      if (rb.cover_m + 4.0 * rb.bar_radius_m > 0.5 * h)
-        throw scenario.error_at({"rebar.cover_m", "rebar.bar_radius_m", "slab.size_m"}, fmt::format("rebar.cover_m + two bar diameters ({} m) exceed half the slab thickness",
-                                              rb.cover_m + 4.0 * rb.bar_radius_m));
-    }
-
     model_ = build_slab(slab, p.rebar, p.packing, static_cast<std::uint64_t>(p.simulation.seed), default_packing_cache());
     // SPEC 1: the slab weighs what the real one does. The concrete DEs get the
     // concrete's (bulk) density over their solid fraction; a rebar DE carries the

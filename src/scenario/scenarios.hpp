@@ -22,6 +22,11 @@ class PreparedRun {
 
 std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario);
 
+// The checks of prepare_run that need nothing built (no packing, no slab, no DE
+// placed; a particle file is read and its rows checked): throws the InputError
+// prepare_run would, else returns. `demcrete run --check`.
+void check_run(const Scenario& scenario);
+
 // simulation.type = "free": DEs imported from CSV, walls, gravity, optional cohesive links.
 std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario);
 // simulation.type = "uniaxial" / "hydrostatic": the calibration tests (SPEC 5).
@@ -33,6 +38,10 @@ std::unique_ptr<PreparedRun> prepare_tension(const Scenario& scenario);
 
 // simulation.type = "impact": the missile on the reinforced slab (SPEC 5, 6).
 std::unique_ptr<PreparedRun> prepare_impact(const Scenario& scenario);
+
+// The parts of check_run for one type, also run first by its prepare_*.
+void check_impact(const Scenario& scenario);   // the slab's geometry, missile and rebar
+void check_tension(const Scenario& scenario);  // clamped ends
 
 // One line about a packing (size, solid fraction, built or cached), and its
 // report for summary.json (solid fraction, contacts, radius histogram).

@@ -105,8 +105,7 @@ double secant_at_fraction(const std::vector<double>& strain, const std::vector<d
 class UniaxialRun : public PreparedRun {
  public:
   UniaxialRun(const Scenario& scenario, bool tension) : tension_(tension), sign_(tension ? -1.0 : 1.0) {
-    if (tension && scenario.params.specimen.ends != SpecimenEnds::Clamped)
-      throw InputError(scenario.file, 0, "simulation.type \"tension\" pulls the specimen by its clamped end layers: specimen.ends must be \"clamped\"");
+    if (tension) check_tension(scenario);
     sim_.params = scenario.params;
     sim_.params.simulation.cohesive = true;
     const SpecimenParams& sp = sim_.params.specimen;
@@ -432,6 +431,11 @@ class HydrostaticRun : public PreparedRun {
 };
 
 }  // namespace
+
+void check_tension(const Scenario& scenario) {
+  if (scenario.params.specimen.ends != SpecimenEnds::Clamped)
+    throw InputError(scenario.file, 0, "simulation.type \"tension\" pulls the specimen by its clamped end layers: specimen.ends must be \"clamped\"");
+}
 
 std::unique_ptr<PreparedRun> prepare_uniaxial(const Scenario& scenario) {
   return std::make_unique<UniaxialRun>(scenario, false);
