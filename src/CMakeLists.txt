@@ -8,3 +8,15 @@ target_link_libraries(demcrete_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fmt::
 target_include_directories(demcrete_lib PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(demcrete_lib PRIVATE ${HDF5_DEFINITIONS} DEMCRETE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(demcrete_lib PUBLIC ${HDF5_C_LIBRARIES})
+# The scenario `demcrete run` runs with no argument is examples/impact-reference.toml
+# itself, compiled in at build time (again whenever the file changes).
+set(DEMCRETE_DEFAULT_SCENARIO ${PROJECT_SOURCE_DIR}/examples/impact-reference.toml)
+set(DEMCRETE_DEFAULT_SCENARIO_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/default_scenario_toml.cpp)
+add_custom_command(
+  OUTPUT ${DEMCRETE_DEFAULT_SCENARIO_SOURCE}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${DEMCRETE_DEFAULT_SCENARIO} -DOUTPUT=${DEMCRETE_DEFAULT_SCENARIO_SOURCE}
+          -DSYMBOL=default_scenario -P ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${DEMCRETE_DEFAULT_SCENARIO} ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  COMMENT "Embedding examples/impact-reference.toml as the default scenario"
+  VERBATIM)
+target_sources(demcrete_lib PRIVATE ${DEMCRETE_DEFAULT_SCENARIO_SOURCE})

@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "io/scenario.hpp"
+#include "scenario/default_scenario.hpp"
 
 namespace demcrete {
 namespace {
@@ -425,6 +426,38 @@ TEST_F(ScenarioTest, MissingScenarioFile) {
 TEST_F(ScenarioTest, EmbeddedErrorsNameTheLabel) {
   expect_input_error([&] { load_scenario_text("[simulation]\n\ndamping = 3\n", "impact-reference", "", {}); },
                      "<embedded:impact-reference>", 3, {"simulation.damping: "});
+}
+
+// `demcrete run` with no argument runs examples/impact-reference.toml: the embedded
+// text is the file's, byte for byte, and both parse to the same value of every key,
+// given at the same lines; an error in the default names it "<embedded:impact-reference>".
+TEST_F(ScenarioTest, EmbeddedDefaultIsTheReferenceExample) {
+  const std::string example = std::string(DEMCRETE_SOURCE_DIR) + "/examples/impact-reference.toml";
+  std::ifstream in(example, std::ios::binary);
+  ASSERT_TRUE(in) << example;
+  const std::string file_text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  EXPECT_EQ(default_scenario_toml(), file_text);
+  EXPECT_EQ(default_scenario_label(), "impact-reference");
+
+  const Scenario embedded = load_scenario_text(default_scenario_toml(), default_scenario_label(), ".", {});
+  const Scenario from_file = load_scenario_file(example, {});
+  EXPECT_EQ(embedded.file, "<embedded:impact-reference>");
+  EXPECT_EQ(embedded.params.simulation.name, "impact-reference");
+  EXPECT_EQ(embedded.params.simulation.type, "impact");
+  const auto values = parameter_values(embedded.params);
+  ASSERT_EQ(values.size(), parameter_values(from_file.params).size());
+  for (std::size_t k = 0; k < values.size(); ++k) EXPECT_EQ(values[k], parameter_values(from_file.params)[k]);
+  ASSERT_EQ(embedded.origins.size(), from_file.origins.size());
+  for (const auto& [key, origin] : from_file.origins) {
+    const auto it = embedded.origins.find(key);
+    ASSERT_NE(it, embedded.origins.end()) << key;
+    EXPECT_EQ(it->second.line, origin.line) << key;
+    EXPECT_EQ(it->second.file, "<embedded:impact-reference>") << key;
+  }
+  // A rule over keys of the default (as the impact's checks make) points into it.
+  const InputError error = embedded.error_at({"slab.size_m", "missile.diameter_m"}, "too wide");
+  EXPECT_EQ(error.file(), "<embedded:impact-reference>");
+  EXPECT_EQ(error.line(), from_file.origins.at("missile.diameter_m").line);
 }
 
 // Every described key takes its shown default back through --set: the schema's

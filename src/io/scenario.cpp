@@ -955,6 +955,14 @@ InputError Scenario::error_at(const std::vector<std::string>& keys, const std::s
   return InputError(best.file, best.line, message);
 }
 
+std::vector<std::pair<std::string, std::string>> parameter_values(const Params& p) {
+  std::vector<std::pair<std::string, std::string>> values;
+  for (const auto& rule : param_rules()) values.emplace_back(rule.key, rule.show(p));
+  for (std::size_t w = 0; w < p.walls.size(); ++w)
+    for (const auto& rule : wall_rules()) values.emplace_back(wall_key(w, rule.key), rule.show(p.walls[w]));
+  return values;
+}
+
 std::string describe_parameters() {
   struct Line {
     std::string key, type, value, allowed;

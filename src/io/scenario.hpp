@@ -8,6 +8,7 @@
 #pragma once
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/params.hpp"
@@ -66,5 +67,10 @@ void apply_set(Params& p, const std::string& assignment);
 
 // One line per key: dotted key, type, default, allowed range or choices.
 std::string describe_parameters();
+
+// Every key of the schema with its value in `p` as --keys shows it (numbers to the
+// last bit, strings cut after 60 characters), in the schema's order, then
+// walls.N.KEY for each wall: what two scenarios are compared by (tests).
+std::vector<std::pair<std::string, std::string>> parameter_values(const Params& p);
 
 }  // namespace demcrete

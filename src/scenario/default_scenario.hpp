@@ -4,7 +4,9 @@
 
 namespace demcrete {
 
+// The text of examples/impact-reference.toml, byte for byte, as it was at build time.
 const std::string& default_scenario_toml();
+// Its stem, "impact-reference": the default name, and errors say "<embedded:impact-reference>".
 const std::string& default_scenario_label();
 
 }  // namespace demcrete
