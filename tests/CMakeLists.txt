@@ -13,12 +13,18 @@ file(GLOB DEMCRETE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/t
 # "long": minutes of simulation, run in the Release pass only (.ci/run skips them
 # under the sanitizers, where they would take half an hour; the same code paths run
 # there through the shorter tests).
-set(DEMCRETE_LONG_CLI_TESTS test_specimens test_plots test_calibrate test_impact test_kill test_checkpoint_impact)
+set(DEMCRETE_LONG_CLI_TESTS test_specimens test_plots test_calibrate test_impact test_kill test_checkpoint_impact
+    test_digests_long)
 foreach(script ${DEMCRETE_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:demcrete> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 1200)
   if(name IN_LIST DEMCRETE_LONG_CLI_TESTS)
     set_tests_properties(cli.${name} PROPERTIES LABELS long)
+  endif()
+  # The digests are of the default build's bits; -march=native computes others
+  # (docs/performance.md), so there they are not checked.
+  if(DEMCRETE_NATIVE AND name MATCHES "^test_digests")
+    set_tests_properties(cli.${name} PROPERTIES DISABLED TRUE)
   endif()
 endforeach()
