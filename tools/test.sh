@@ -3,7 +3,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/tools/setup.sh"
-"$root/tools/build.sh" "$root/build"
+"$root/tools/build.sh" --all "$root/build"
 cd "$root/build"
 # One OpenMP thread per test, tests side by side (a test that wants more threads,
 # like the thread-count check, asks for them): no oversubscribed spinning threads.
