@@ -2,8 +2,6 @@
 // demcrete run --restart DIR [--threads N] [--quiet]: continues a stopped run from its checkpoint.
 // demcrete run --check [SCENARIO.toml] [--set KEY=VALUE]...: the run's checks of its input, nothing more.
 #include <omp.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -21,11 +19,10 @@
 #include "io/input_file.hpp"
 #include "io/scenario.hpp"
 #include "output_folder.hpp"
+#include "plots.hpp"
 #include "scenario/default_scenario.hpp"
 #include "scenario/interrupt.hpp"
 #include "scenario/scenarios.hpp"
-
-extern char** environ;
 
 namespace demcrete::app {
 
@@ -43,44 +40,6 @@ struct RunOptions {
   bool check = false;  // validate only: nothing packed, no folder claimed, nothing written
   std::string restart;  // a run folder (or one of its checkpoint files) to continue
 };
-
-// PNG figures of the main curves (SPEC 7) by tools/plot_results.py, with
-// Debian's python3-matplotlib; a missing Python is a warning, not a failure.
-// No shell: Debian's /usr/bin/python3 (where python3-matplotlib is), else
-// python3 on PATH, started by posix_spawnp with an argument vector, so no byte
-// of a scenario name or folder is ever interpreted.
-void make_plots(const fs::path& out, bool quiet) {
-  const char* env = std::getenv("DEMCRETE_TOOLS");
-  const fs::path tools = env && *env ? fs::path(env) : fs::path(DEMCRETE_TOOLS_DIR);
-  const std::string script = (tools / "plot_results.py").string();
-  std::error_code ec;
-  if (!fs::exists(script, ec)) {
-    if (!quiet) std::fprintf(stderr, "warning: no plots: %s not found\n", script.c_str());
-    return;
-  }
-  // An absolute folder: a name starting with '-' is never taken for an option.
-  const std::string folder = fs::absolute(out, ec).string();
-  const char* python = fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
-  std::vector<std::string> args{python, script, folder};
-  if (quiet) args.push_back("--quiet");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::fflush(stdout);
-  pid_t child = 0;
-  const int spawned = posix_spawnp(&child, python, nullptr, nullptr, argv.data(), environ);
-  if (spawned != 0) {
-    if (!quiet) std::fprintf(stderr, "warning: no plots: cannot start %s: %s\n", python, std::strerror(spawned));
-    return;
-  }
-  int status = 0;
-  while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
-  const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  if (!ok && !quiet)
-    std::fprintf(stderr, "warning: plotting failed (%s %s exited with status %d)\n", python, script.c_str(),
-                 WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
-}
 
 // The scenario as given, kept in the checkpoints so that --restart rebuilds the same run.
 ScenarioSource scenario_source(const RunOptions& o) {
@@ -175,7 +134,7 @@ int run(const RunOptions& o) {
         folder.finish();
         return 128 + signal;
       }
-      make_plots(out, o.quiet);
+      make_plots("plot_results.py", out, o.quiet);
     } catch (const InputError&) {
       if (!restart) folder.abandon();  // the folder goes only if we made it and nothing was written
       throw;

@@ -8,5 +8,6 @@ namespace demcrete::app {
 void add_run_command(CLI::App& app, int& status);      // demcrete run (cmd_run.cpp)
 void add_law_command(CLI::App& app, int& status);      // demcrete law (cmd_law.cpp)
 void add_formula_command(CLI::App& app, int& status);  // demcrete formula (cmd_formula.cpp)
+void add_sweep_command(CLI::App& app, int& status);    // demcrete sweep (cmd_sweep.cpp)
 
 }  // namespace demcrete::app
