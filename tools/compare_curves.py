@@ -19,7 +19,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_results import InputError, plt, read_summary, read_series, warn  # noqa: E402
+from demcrete_tools.figures import plt  # noqa: E402
+from demcrete_tools.readers import InputError, read_summary, read_series, warn  # noqa: E402
 
 UNITS = [("_m_s", "m/s"), ("_pa", "Pa"), ("_j", "J"), ("_n", "N"), ("_m", "m"), ("_s", "s")]
 PREFIXES = {1e-9: "G", 1e-6: "M", 1e-3: "k", 1e3: "m", 1e6: "µ", 1e9: "n"}

@@ -26,8 +26,9 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_results import (InputError, concrete_law, nested, nested_number, number, plt,  # noqa: E402
-                          read_series, read_summary, save, warn)
+from demcrete_tools.figures import plt, save  # noqa: E402
+from demcrete_tools.readers import (InputError, concrete_law, nested, nested_number, number,  # noqa: E402
+                                    read_series, read_summary, warn)
 
 
 class Run:
