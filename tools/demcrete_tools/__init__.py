@@ -1,8 +1,11 @@
-"""demcrete's plotting tools as a package; the commands in tools/ are thin wrappers.
+"""demcrete's plotting tools; the commands in tools/ are thin wrappers of its modules.
 
-readers      the run's files: summary.json, series.csv, final.csv, damage.csv, sections/, vtk/
-figures      matplotlib setup and the figure helpers shared by the plots
-plot_common  the plots of every run (energies, link states, damage section)
-plot_specimens, plot_impact (with plot_sections, plot_slab)   the plots of each run type
-plots        plot_results.py: the common plots, then the run type's (RUN_TYPE_PLOTS)
+readers          the run's files: summary.json, series.csv, final.csv, damage.csv, sections/, vtk/
+figures          matplotlib setup and the figure helpers shared by the plots
+plot_common      the plots of every run (energies, link states, damage section)
+plot_specimens   the plots of uniaxial, tension and hydrostatic runs
+plot_impact      the plots of impact runs, with plot_sections and plot_slab
+plots            plot_results.py: the common plots, then the run type's (RUN_TYPE_PLOTS)
+impact_runs, compare_impacts   compare_impacts.py
+compare_curves   compare_curves.py
 """
