@@ -9,5 +9,6 @@ void add_run_command(CLI::App& app, int& status);      // demcrete run (cmd_run.
 void add_law_command(CLI::App& app, int& status);      // demcrete law (cmd_law.cpp)
 void add_formula_command(CLI::App& app, int& status);  // demcrete formula (cmd_formula.cpp)
 void add_sweep_command(CLI::App& app, int& status);    // demcrete sweep (cmd_sweep.cpp)
+void add_ballistic_command(CLI::App& app, int& status);  // demcrete ballistic-limit (cmd_ballistic.cpp)
 
 }  // namespace demcrete::app

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   demcrete::app::add_law_command(app, status);
   demcrete::app::add_formula_command(app, status);
   demcrete::app::add_sweep_command(app, status);
+  demcrete::app::add_ballistic_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

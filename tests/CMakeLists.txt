@@ -14,7 +14,8 @@ file(GLOB DEMCRETE_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/t
 # under the sanitizers, where they would take half an hour; the same code paths run
 # there through the shorter tests).
 set(DEMCRETE_LONG_CLI_TESTS test_specimens test_plots test_calibrate test_impact test_kill test_checkpoint_impact
-    test_digests_long)
+    test_digests_long
+    test_ballistic_limit)
 foreach(script ${DEMCRETE_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:demcrete> ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,55 @@
+// What `demcrete sweep` and `demcrete ballistic-limit` share: a folder of run
+// folders (points) claimed by a lock and described by a manifest, and each point
+// run as its own `demcrete run` process, continued from its checkpoint when it
+// was stopped (docs/sweeps.md).
+#pragma once
+#include <sys/types.h>
+
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace demcrete::app {
+
+// The folder of a sweep, held by a lock file with the holder's pid: a lock whose
+// process is gone (a killed sweep) is taken over, a live one refuses the sweep.
+class SweepLock {
+ public:
+  explicit SweepLock(const std::filesystem::path& folder);
+  SweepLock(const SweepLock&) = delete;
+  SweepLock& operator=(const SweepLock&) = delete;
+  ~SweepLock();
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Creates `folder` (with logs/) or checks that it holds the same sweep: its
+// manifest file `manifest_name` must agree with `manifest` on every key of
+// `same`; a non-empty folder without one, or with another, is an InputError.
+// Then takes the lock and writes the manifest.
+std::unique_ptr<SweepLock> claim_sweep_folder(const std::filesystem::path& folder, const char* manifest_name,
+                             const nlohmann::json& manifest, const std::vector<std::string>& same);
+
+// What a point's folder holds when the sweep reaches it.
+enum class PointState { kNew, kDone, kResumable, kStale };
+PointState point_state(const std::filesystem::path& dir);
+
+// The arguments of the point's `demcrete run`: a new run of `scenario` with the
+// sweep's --set list and the point's own, or a --restart of a stopped one. A
+// stale folder (neither finished nor checkpointed) is first set aside as
+// DIR.interrupted-K, never deleted.
+std::vector<std::string> point_command(const std::filesystem::path& dir, PointState state,
+                                       const std::string& scenario, const std::vector<std::string>& sets,
+                                       const std::vector<std::string>& point_sets, int threads);
+
+// Starts a point, its output to `log`, in its own process group (a Ctrl-C at the
+// terminal reaches the sweep alone, which passes it on once).
+pid_t spawn_point(const std::vector<std::string>& args, const std::filesystem::path& log);
+
+// The exit status of a waited-for process (128 + the signal that ended it).
+int exit_code(int wait_status);
+
+}  // namespace demcrete::app

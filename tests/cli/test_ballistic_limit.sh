@@ -1,0 +1,54 @@
+# demcrete ballistic-limit on a small impact (a 10 kg missile on a coarse 0.1 m
+# slab; it perforates at 200 m/s, not at 60): the bracket is as narrow as asked,
+# the runs made obey it (not perforated at or below its low end, perforated at or
+# above its high end), a perforating missile leaves slower than it came, and the
+# search started again replays its runs without running any. Bad input: one line,
+# exit 2, no folder.
+source "$(dirname "$0")/common.sh"
+export DEMCRETE_CACHE="$WORK/cache"
+export DEMCRETE_TOOLS="$WORK/no-tools"
+cp "$SRC/tests/data/small-impact.toml" "$WORK/small.toml"
+common=(--set missile.mass_kg=10 --set simulation.duration_s=0.006 --set simulation.vtk_every=-1
+        --set simulation.series_every=20)
+
+bad() {  # fragment args...
+  local fragment=$1 status=0
+  shift
+  "$DEMCRETE" ballistic-limit "$WORK/small.toml" --out "$WORK/bad" "$@" > /dev/null 2> "$WORK/bad.err" || status=$?
+  [ "$status" -eq 2 ] || fail "ballistic-limit $*: exit status $status, expected 2"
+  [ "$(wc -l < "$WORK/bad.err")" -eq 1 ] && grep -q "^error: .*$fragment" "$WORK/bad.err" ||
+    fail "ballistic-limit $*: $(cat "$WORK/bad.err")"
+  [ ! -e "$WORK/bad" ] || fail "ballistic-limit $*: the folder was created"
+}
+bad "missile.velocity_m_s or missile.mass_kg" --vary slab.fixed_border_m --range 1,2
+bad "0 < LO < HI" --vary missile.velocity_m_s --range 200,60
+bad "two numbers" --vary missile.velocity_m_s --range 60
+bad "is searched" --vary missile.velocity_m_s --range 60,200 --set missile.velocity_m_s=100
+
+run_search() {  # out-file
+  "$DEMCRETE" ballistic-limit "$WORK/small.toml" --vary missile.velocity_m_s --range 60,200 --tolerance 0.15 \
+    --threads 2 --out "$WORK/bl" "${common[@]}" > "$1" || fail "ballistic-limit failed: $(cat "$1")"
+}
+run_search "$WORK/first.out"
+/usr/bin/python3 - "$WORK/bl" <<'PY' || fail "the search's result"
+import csv, json, sys
+folder = sys.argv[1]
+r = json.load(open(f"{folder}/ballistic_limit.json"))
+lo, hi = r["bracket"]
+assert r["outcome"] == "bracketed" and 60 <= lo < r["limit"] < hi <= 200, r
+assert hi - lo <= 0.15 * 0.5 * (hi + lo), r
+rows = list(csv.DictReader(open(f"{folder}/sweep.csv")))
+assert len(rows) == r["runs"] >= 3, (len(rows), r)
+for row in rows:
+    v, perforated = float(row["missile.velocity_m_s"]), row["perforated"] == "true"
+    assert row["status"] == "completed", row
+    if v <= lo: assert not perforated, row
+    if v >= hi: assert perforated, row
+    if perforated: assert 0.0 < float(row["residual_velocity_m_s"]) < v, row
+PY
+grep -q "^ballistic limit: missile.velocity_m_s = " "$WORK/first.out" || fail "no result line: $(cat "$WORK/first.out")"
+run_search "$WORK/again.out"
+! grep -q ": running" "$WORK/again.out" || fail "the search started again ran again: $(cat "$WORK/again.out")"
+[ "$(grep '^ballistic limit' "$WORK/first.out")" = "$(grep '^ballistic limit' "$WORK/again.out")" ] ||
+  fail "the replayed search gave another limit"
+echo "ballistic-limit: ok"
