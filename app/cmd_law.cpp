@@ -6,9 +6,12 @@
 // DEs, and prints u_m,F_n,F_s,M,state per row. The link frame is fixed: normal
 // along x, the tangential displacement along y, the rotation about z; F_s and M
 // are the components of the shear force and moment on the second DE along y and
-// z. Once the link is broken (tension rupture, steel rupture or loss of cohesion
-// in shear) the pair becomes a compression-only frictional contact (SPEC 3.4) on
-// the overlap r1 + r2 - D.
+// z. Each row is one step of laws/interaction_step.hpp, the engine's own update
+// of an interaction (laws/link_driver.hpp): once the link is broken (tension
+// rupture, steel rupture or loss of cohesion in shear) the pair becomes the
+// engine's frictional contact (SPEC 3.4), touching where the link carried no
+// force, min(r1 + r2, D_init - delta_p), with the concrete's compaction envelope
+// when concrete.contact_hardening is on.
 #include <CLI/CLI.hpp>
 
 #include <cctype>
@@ -27,10 +30,8 @@
 #include "io/input_bounds.hpp"
 #include "io/history_csv.hpp"
 #include "io/scenario.hpp"
-#include "laws/concrete_law.hpp"
-#include "laws/contact_law.hpp"
+#include "laws/link_driver.hpp"
 #include "laws/link_state.hpp"
-#include "laws/steel_law.hpp"
 
 namespace demcrete::app {
 namespace {
@@ -85,66 +86,11 @@ double clean(double x) { return x + 0.0; }  // prints -0 as 0
 // The whole table, or an InputError naming the row whose forces are not finite
 // (nothing is printed then).
 std::string play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows, const std::string& file) {
-  const double r1 = setup.link.r1_m;
-  const double r2 = setup.link.r2_m;
-  const double d_init = setup.link.d_init_m > 0.0 ? setup.link.d_init_m : r1 + r2;
-  const auto concrete = concrete_link_constants(r1, r2, d_init, setup.concrete);
-  const auto steel = steel_link_constants(r1, r2, d_init, setup.steel);
-  // The contact a broken link becomes (SPEC 3.4): the K_n, K_s of its own law;
-  // the friction angle is the concrete's (the only one SPEC 3.8 gives for DE pairs).
-  const double contact_kn = setup.steel_link ? steel.normal_stiffness : concrete.normal_stiffness;
-  const double contact_ks = setup.steel_link ? steel.shear_stiffness : concrete.shear_stiffness;
-  const double tan_phi = concrete.tan_friction;
-  const double initial_overlap = r1 + r2 - d_init;  // exactly 0 for the default D_init = r1 + r2
-
-  const Vec3 tangent = Vec3::UnitY();
-  const Vec3 axis = Vec3::UnitZ();
-  LinkHistory history;
-  history.d_init = d_init;
-  history.flags = setup.steel_link ? kWasSteel : kWasCohesive;
-  Vec3 shear = Vec3::Zero();
-  Vec3 moment = Vec3::Zero();
-  HistoryRow previous{0.0, 0.0, 0.0, 0};
-
+  LinkDriver driver(setup.concrete, setup.steel, setup.link, setup.steel_link);
   std::string table = "u_m,F_n,F_s,M,state\n";
   for (const HistoryRow& row : rows) {
-    const Vec3 tangential_increment = (row.tangential - previous.tangential) * tangent;
-    const Vec3 rotation_increment = (row.rotation - previous.rotation) * axis;
-    const double overlap = initial_overlap - row.opening;  // R_i + R_j - D
-    double normal_force = 0.0;
-    bool as_contact = history.state == LinkState::Broken;  // broken in an earlier row
-
-    if (!as_contact) {
-      normal_force = setup.steel_link ? steel_normal_force(steel, history, row.opening)
-                                      : concrete_normal_force(concrete, history, row.opening);
-      as_contact = history.state == LinkState::Broken;  // ruptured in this row: a contact from this row on
-    }
-    if (!as_contact) {
-      if (setup.steel_link) {
-        steel_shear_moment(steel, shear, moment, tangential_increment, rotation_increment);
-      } else {
-        const auto out = concrete_shear_moment(concrete, normal_force, shear, moment, tangential_increment,
-                                               rotation_increment);
-        if (out.cohesion_lost) {
-          // SPEC 3.2: in this same row a frictional contact: its normal force, the
-          // shear (already incremented) scaled to the Coulomb limit, no moment.
-          history.state = LinkState::Broken;
-          moment.setZero();
-          normal_force = overlap > 0.0 ? -contact_kn * overlap : 0.0;
-          scale_to_limit(shear, friction_limit(normal_force, tan_phi), contact_ks);
-        }
-      }
-    } else {
-      moment.setZero();  // contacts carry no moment (SPEC 3.4)
-      if (overlap > 0.0) {
-        normal_force =
-            frictional_contact(overlap, shear, tangential_increment, contact_kn, contact_ks, tan_phi).normal_force;
-      } else {
-        normal_force = 0.0;
-        shear.setZero();  // separated: the contact and its shear history end
-      }
-    }
-    const double values[4] = {row.opening, normal_force, shear.dot(tangent), moment.dot(axis)};
+    const LinkDriver::Row out = driver.step_opening(row.opening, row.tangential, row.rotation);
+    const double values[4] = {row.opening, out.normal_force, out.shear, out.moment};
     for (double v : values)
       if (!std::isfinite(v))
         throw InputError(file, row.line,
@@ -152,9 +98,8 @@ std::string play_history(const DriverSetup& setup, const std::vector<HistoryRow>
                          "law's reach (smaller displacements, or stiffnesses within their bounds)");
     char text[160];
     std::snprintf(text, sizeof text, "%.17g,%.17g,%.17g,%.17g,%s\n", clean(values[0]), clean(values[1]),
-                  clean(values[2]), clean(values[3]), link_state_name(history.state));
+                  clean(values[2]), clean(values[3]), link_state_name(out.state));
     table += text;
-    previous = row;
   }
   return table;
 }

@@ -13,6 +13,7 @@
 #include "core/parallel.hpp"
 #include "laws/concrete_law.hpp"
 #include "laws/contact_law.hpp"
+#include "laws/interaction_step.hpp"
 #include "laws/steel_law.hpp"
 
 namespace demcrete {
@@ -301,35 +302,11 @@ void Simulation::step() {
   ++step_count;
 }
 
-namespace {
-
-// Zero-force distance of a link that breaks, and from then on the reference
-// distance of the contact it becomes (its d_init): where it carried no force, or
-// R_i + R_j if that is nearer (SPEC 3.4 measures the overlap geometrically; a
-// pair that was linked with an initial overlap, or that was compacted, would
-// otherwise be pushed apart by K_n * overlap the moment it breaks: docs/model.md).
-inline double link_zero_force_distance(const LinkHistory& h, double ri, double rj, double plastic_closure) {
-  return std::min(ri + rj, h.d_init - plastic_closure);
-}
-
-// Reference distance of a frictional contact: the distance at which it starts to
-// carry force before any compaction of its own. A pair never linked touches at
-// R_i + R_j; a broken link at the distance set when it broke.
-inline double contact_reference(const LinkHistory& h, double ri, double rj) {
-  const double geometric = ri + rj;
-  if (!(h.flags & (kWasCohesive | kWasSteel))) return geometric;
-  const double d_init = h.d_init;  // a copy: LinkHistory is packed, std::min would bind a misaligned reference
-  return std::min(geometric, d_init);
-}
-
-}  // namespace
 
 double Simulation::plastic_closure_of(std::size_t k) const {
-  const LinkHistory& h = interactions.history[k];
-  if (h.kind == InteractionKind::SteelLink || h.max_closure <= 0.0) return 0.0;
-  const double ri = particles.radius[interactions.first[k]], rj = particles.radius[interactions.second[k]];
-  const double reference = h.kind == InteractionKind::Contact ? contact_reference(h, ri, rj) : h.d_init;
-  return plastic_closure(concrete_link_constants(ri, rj, reference, params.concrete, tan_friction_), h);
+  const Index i = interactions.first[k], j = interactions.second[k];
+  return interaction_plastic_closure(concrete_material(params.concrete, tan_friction_), interactions.history[k],
+                                     particles.radius[i], particles.radius[j]);
 }
 
 namespace {
@@ -416,16 +393,7 @@ void Simulation::compute_interaction_forces() {
   // Increments since the last evaluation; none at the first one (t = 0 is the
   // reference state: links are at rest, contacts start without shear).
   const double step = first_evaluation_ ? 0.0 : dt;
-  const double ks_over_kn = params.concrete.ks_over_kn;
-  const double tan_phi = tan_friction_;
-  const ConcreteMaterial concrete = concrete_material(params.concrete, tan_phi);
-  // Reciprocals for the energy terms |F_s|^2/(2 K_s) and |M|^2/(2 k_r) of concrete
-  // links: 1/K_s = (1/K_n)/(ks/kn), 1/k_r = (1/K_s) (1/beta_r) (E/K_n)^2 (R_avg = K_n/E).
-  // A spring of zero stiffness never holds a force, so its reciprocal is set to 0.
-  const double inverse_ks_over_kn = ks_over_kn > 0.0 ? 1.0 / ks_over_kn : 0.0;
-  const double inverse_beta = params.concrete.rolling_stiffness > 0.0 ? 1.0 / params.concrete.rolling_stiffness : 0.0;
-  const double young = params.concrete.young_pa;
-  const SteelParams& steel = params.steel;
+  const InteractionLaw law = interaction_law(params.concrete, params.steel, tan_friction_);
   // The loop runs over fixed blocks of DEs and, for each DE, over the
   // interactions of which it is `first` (contiguous in the sorted store): the DE's
   // force and torque from those are summed in a register and written once. Per
@@ -438,9 +406,9 @@ void Simulation::compute_interaction_forces() {
   kernel.angular_velocity = as_doubles(P.angular_velocity.data());
   kernel.radius = P.radius.data();
   kernel.step = step;
-  kernel.concrete = concrete;
-  kernel.inverse_ks_over_kn = inverse_ks_over_kn;
-  kernel.inverse_beta = inverse_beta;
+  kernel.concrete = law.concrete;
+  kernel.inverse_ks_over_kn = law.inverse_ks_over_kn;
+  kernel.inverse_beta = law.inverse_beta;
   kernel.steel = params.steel;
   // The apart contacts still asleep: those whose wake level is above this one,
   // in units of (skin/2)/255 (the list is rebuilt before the bound passes skin/2).
@@ -449,12 +417,12 @@ void Simulation::compute_interaction_forces() {
   const double wake_unit = 0.5 * skin_ / kWakeTop;
   const double wake_level = wake_unit > 0.0 ? max_displacement_ / wake_unit : 1e300;
   const std::size_t force_block = force_block_size(n);
-  std::vector<std::array<double, 4>> partial(block_count(n, force_block));
+  std::vector<InteractionEnergy> partial(block_count(n, force_block));
   // Threads take runs of blocks of about equal time at the last step (at the
   // first, of equal interaction counts).
   for_blocks_timed(n, force_block, s.first_offset, force_block_seconds_,
                    [&](std::size_t begin, std::size_t end, std::size_t block) {
-    std::array<double, 4> dissipated{};  // friction, plastic, rupture, stored
+    InteractionEnergy terms;  // the block's sums
     // Each DE's sum over the interactions of which it is `first`, and over those of
     // which it is `second` whose `first` is in the block too; gather_forces adds
     // the rest. With the DEs in a spatial order most links stay within a block,
@@ -566,7 +534,7 @@ void Simulation::compute_interaction_forces() {
           s.history[k].flags |= kFrozenAtRest;
         if (fast == kSeparatedContact) {
           // As the general path's separated contact below: the shear slips away.
-          dissipated[0] += batch.friction[l];
+          terms.friction += batch.friction[l];
           s.shear_force[k].setZero();
           s.moment[k].setZero();
           s.normal_force[k] = 0.0;
@@ -579,9 +547,9 @@ void Simulation::compute_interaction_forces() {
           s.moment[k] = Vec3(batch.moment_after[0][l], batch.moment_after[1][l], batch.moment_after[2][l]);
           s.normal_force[k] = normal_force;
           // (A rebar link's sliding term, exactly 0, is left out: adding +0 changes no bit.)
-          if (fast == kSimpleContact) dissipated[0] += batch.friction[l];
-          else dissipated[1] += batch.plastic[l];
-          dissipated[3] += batch.stored[l];
+          if (fast == kSimpleContact) terms.friction += batch.friction[l];
+          else terms.plastic += batch.plastic[l];
+          terms.stored += batch.stored[l];
           force_on_first -= f;
           torque_on_first += Vec3(batch.torque_on_first[0][l], batch.torque_on_first[1][l], batch.torque_on_first[2][l]);
           // (A contact without force gives j nothing, as in the general path.)
@@ -592,166 +560,34 @@ void Simulation::compute_interaction_forces() {
           }
           continue;
         }
-        {
-          const PairKinematics q = batch_kinematics(batch, l);
-          const Vec3& normal = q.normal;
-          const double distance = q.distance, distance_prev = q.distance_prev, lever_i = q.lever_i;
-          const double ri = batch.radius_i[l], rj = q.radius_j;
-          LinkHistory& h = s.history[k];
-          InteractionKind kind = h.kind;
-          if (kind == InteractionKind::Contact) {
-            // A concrete contact on (or after) the compaction envelope
-            // (concrete.contact_hardening): the other contacts are kernel lanes.
-            const ConcreteLinkConstants c =
-                concrete_link_constants(ri, rj, contact_reference(h, ri, rj), concrete);
-            const double reference = contact_reference(h, ri, rj);
-            const double closure = reference - distance, closure_prev = reference - distance_prev;
-            const LinkHistory before = h;
-            const double stored_before = concrete_contact_stored_energy(c, before, closure_prev);
-            const double normal_force = concrete_contact_force(c, h, closure);
-            const double inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
-            Vec3& shear = s.shear_force[k];
-            Vec3& moment = s.moment[k];
-            shear = q.shear;
-            moment = q.moment;
-            const double kr = concrete.contact_moment ? c.rolling_stiffness : 0.0;
-            const double normal_work = 0.5 * (s.normal_force[k] + normal_force) * (closure_prev - closure);
-            const double stored_after = concrete_contact_stored_energy(c, h, closure);
-            dissipated[1] += normal_work - (stored_after - stored_before);
-            s.normal_force[k] = normal_force;
-            if (normal_force == 0.0) {  // apart from its plastic origin: the shear (and moment) slip away
-              dissipated[0] += 0.5 * shear.squaredNorm() * inverse_ks;
-              if (kr > 0.0) dissipated[0] += 0.5 * moment.squaredNorm() / kr;
-              shear.setZero();
-              moment.setZero();
-              continue;
-            }
-            dissipated[0] += coulomb_shear(normal_force, shear, q.tangential_increment, c.shear_stiffness, tan_phi);
-            if (concrete.contact_moment)
-              dissipated[0] += limited_spring_increment(moment, -kr * q.rotation_increment,
-                                                        c.moment_limit_ratio * std::abs(normal_force) * c.mean_radius, kr);
-            dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks +
-                             (kr > 0.0 ? 0.5 * moment.squaredNorm() / kr : 0.0);
-            force_on_first -= -normal_force * normal + shear;
-            torque_on_first -= lever_i * normal.cross(shear) + moment;
-            if (j < end) {
-              const double lever_j = 0.5 * (distance - ri + rj);
-              block_force[j - begin] += -normal_force * normal + shear;
-              block_torque[j - begin] += moment - lever_j * normal.cross(shear);
-            }
-            continue;
-          }
-          // What else comes here is a link (a concrete link with a history or
-          // leaving AB/AE, a rebar link that yields or breaks).
-          assert(kind == InteractionKind::ConcreteLink || kind == InteractionKind::SteelLink);
-          Vec3& shear = s.shear_force[k];
-          Vec3& moment = s.moment[k];
-          shear = q.shear;
-          moment = q.moment;
-          const Vec3& tangential_increment = q.tangential_increment;
-          const Vec3& rotation_increment = q.rotation_increment;
-          double normal_force = 0.0;
-          const double opening = distance - h.d_init, opening_prev = distance_prev - h.d_init;
-          const double force_prev = s.normal_force[k];
-          const LinkHistory before = h;
-          double kn, inverse_ks, inverse_kr, stored_before, stored_after;
-          bool broke;
-          ShearMomentOutcome sm;
-          // A virgin link on AB/AE before and after the step stores K_n w^2/2: the
-          // energy of the links leaving it skips the general energy function.
-          const bool virgin = kind == InteractionKind::ConcreteLink && before.state == LinkState::Elastic &&
-                              before.max_closure == 0.0 && before.max_opening == 0.0;
-          // (The virgin links that stay on AB/AE were done by the kernel.)
-          if (kind == InteractionKind::ConcreteLink) {
-            const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, concrete);
-            kn = c.normal_stiffness;
-            inverse_ks = c.inverse_normal_stiffness * inverse_ks_over_kn;
-            const double inverse_mean_radius = young * c.inverse_normal_stiffness;
-            inverse_kr = inverse_ks * inverse_beta * inverse_mean_radius * inverse_mean_radius;
-            stored_before = virgin ? 0.5 * c.normal_stiffness * opening_prev * opening_prev
-                                   : concrete_stored_energy(c, before, opening_prev);
-            normal_force = concrete_normal_force(c, h, opening);
-            broke = h.state == LinkState::Broken;
-            if (!broke) {
-              sm = concrete_shear_moment(c, normal_force, shear, moment, tangential_increment, rotation_increment);
-              if (sm.cohesion_lost) {
-                h.state = LinkState::Broken;  // SPEC 3.2 choice: sliding ends the cohesion
-                broke = true;
-              }
-            }
-            const bool still_virgin = virgin && h.state == LinkState::Elastic && h.max_closure == 0.0 && h.max_opening == 0.0;
-            stored_after = broke ? 0.0
-                           : still_virgin ? 0.5 * c.normal_stiffness * opening * opening
-                                          : concrete_stored_energy(c, h, opening);
-          } else {
-            const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, steel);
-            kn = c.normal_stiffness;
-            inverse_ks = 1.0 / c.shear_stiffness;
-            inverse_kr = c.rolling_stiffness > 0.0 ? 1.0 / c.rolling_stiffness : 0.0;
-            stored_before = steel_stored_energy(c, before, opening_prev);
-            normal_force = steel_normal_force(c, h, opening);
-            broke = h.state == LinkState::Broken;
-            if (!broke) sm = steel_shear_moment(c, shear, moment, tangential_increment, rotation_increment);
-            stored_after = broke ? 0.0 : steel_stored_energy(c, h, opening);
-          }
-          // Normal spring: work done on it (trapezoid, exact on each linear branch)
-          // minus the change of its recoverable energy is what plasticity took.
-          const double normal_work = 0.5 * (force_prev + normal_force) * (opening - opening_prev);
-          const double normal_dissipated = normal_work - (stored_after - stored_before);
-          if (!broke) {
-            dissipated[0] += sm.sliding_dissipated;
-            dissipated[1] += normal_dissipated + sm.moment_dissipated;
-            dissipated[3] += stored_after + 0.5 * shear.squaredNorm() * inverse_ks + 0.5 * moment.squaredNorm() * inverse_kr;
-          } else {
-            // Rupture: the energy the link held is released, and the pair becomes a
-            // frictional contact (SPEC 3.1, 3.2, 3.4) from this step on.
-            dissipated[2] += normal_dissipated;
-            h.kind = kind = InteractionKind::Contact;
-            dissipated[2] += 0.5 * moment.squaredNorm() * inverse_kr;
-            moment.setZero();
-            // The contact it becomes has its own history, measured from the distance
-            // at which the link carried no force.
-            const double touch =
-                link_zero_force_distance(h, ri, rj, (h.flags & kWasCohesive) ? plastic_closure_of(k) : 0.0);
-            if (sm.cohesion_lost) h.flags |= kBrokeInShear;
-            h.d_init = touch;
-            h.max_closure = 0.0;
-            h.max_opening = 0.0;
-            h.state = LinkState::Elastic;
-            double contact_stored = 0.0;  // the normal spring's energy the contact takes over
-            if (concrete.contact_hardening && (h.flags & kWasCohesive)) {
-              const ConcreteLinkConstants c = concrete_link_constants(ri, rj, touch, concrete);
-              normal_force = concrete_contact_force(c, h, touch - distance);
-              contact_stored = concrete_contact_stored_energy(c, h, touch - distance);
-            } else {
-              normal_force = distance < touch ? -kn * (touch - distance) : 0.0;
-              if (distance < touch) contact_stored = 0.5 * kn * (touch - distance) * (touch - distance);
-            }
-            const double limit = friction_limit(normal_force, tan_phi);
-            const double shear_energy = 0.5 * shear.squaredNorm() * inverse_ks;
-            const double magnitude = shear.norm();
-            if (magnitude > limit) shear *= limit / magnitude;
-            dissipated[2] += shear_energy - 0.5 * shear.squaredNorm() * inverse_ks;
-            // A link that breaks in compression hands part of its energy to the contact
-            // it becomes: only the rest is released.
-            if (normal_force < 0.0) {
-              dissipated[2] -= contact_stored;
-              dissipated[3] += contact_stored + 0.5 * shear.squaredNorm() * inverse_ks;
-            }
-          }
-          s.normal_force[k] = normal_force;
-          // Force on j: f = -F n + F_s; on i: -f. Torques: arm x force with the arms
-          // along n, so only the shear turns (n x n = 0 is dropped): on i
-          // -a_i (n x F_s) - M, on j -a_j (n x F_s) + M (gather_forces).
-          force_on_first -= -normal_force * normal + shear;
-          torque_on_first -= lever_i * normal.cross(shear) + moment;
-          // The same terms on j, when j is in this block and the gather would add
-          // them (it skips contacts without force): the same bits as it would.
-          if (j < end && !(normal_force == 0.0 && kind == InteractionKind::Contact)) {
-            const double lever_j = 0.5 * (distance - ri + rj);
-            block_force[j - begin] += -normal_force * normal + shear;
-            block_torque[j - begin] += moment - lever_j * normal.cross(shear);
-          }
+        // The general path: the whole step of the interaction (laws/interaction_step.hpp).
+        const PairKinematics q = batch_kinematics(batch, l);
+        InteractionKinematics kinematics;
+        kinematics.distance = q.distance;
+        kinematics.distance_prev = q.distance_prev;
+        kinematics.tangential_increment = q.tangential_increment;
+        kinematics.rotation_increment = q.rotation_increment;
+        kinematics.radius_i = batch.radius_i[l];
+        kinematics.radius_j = q.radius_j;
+        kinematics.contact_young = contact_young(i, j);
+        Vec3& shear = s.shear_force[k];
+        Vec3& moment = s.moment[k];
+        shear = q.shear;
+        moment = q.moment;
+        if (!interaction_step(law, kinematics, s.history[k], shear, moment, s.normal_force[k], terms)) continue;
+        const double normal_force = s.normal_force[k];
+        const Vec3& normal = q.normal;
+        // Force on j: f = -F n + F_s; on i: -f. Torques: arm x force with the arms
+        // along n, so only the shear turns (n x n = 0 is dropped): on i
+        // -a_i (n x F_s) - M, on j -a_j (n x F_s) + M (gather_forces).
+        force_on_first -= -normal_force * normal + shear;
+        torque_on_first -= q.lever_i * normal.cross(shear) + moment;
+        // The same terms on j, when j is in this block and the gather would add
+        // them (it skips contacts without force): the same bits as it would.
+        if (j < end && !(normal_force == 0.0 && s.history[k].kind == InteractionKind::Contact)) {
+          const double lever_j = 0.5 * (q.distance - kinematics.radius_i + kinematics.radius_j);
+          block_force[j - begin] += -normal_force * normal + shear;
+          block_torque[j - begin] += moment - lever_j * normal.cross(shear);
         }
       }
     }
@@ -759,14 +595,14 @@ void Simulation::compute_interaction_forces() {
       P.force[p] = block_force[p - begin];
       P.torque[p] = block_torque[p - begin];
     }
-    partial[block] = dissipated;
+    partial[block] = terms;
   });
   elastic_ = 0.0;
-  for (const auto& p : partial) {
-    energy.friction += p[0];
-    energy.plastic += p[1];
-    energy.rupture += p[2];
-    elastic_ += p[3];
+  for (const InteractionEnergy& p : partial) {
+    energy.friction += p.friction;
+    energy.plastic += p.plastic;
+    energy.rupture += p.rupture;
+    elastic_ += p.stored;
   }
 }
 
