@@ -162,7 +162,7 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
     const double vi0 = v[3 * i], vi1 = v[3 * i + 1], vi2 = v[3 * i + 2];
     const double wi0 = w[3 * i], wi1 = w[3 * i + 1], wi2 = w[3 * i + 2];
     const double ri = c.radius[i];
-    // Frame: n = (x_j - x_i)/D (pair_frame in simulation.cpp).
+    // Frame: n = (x_j - x_i)/D (pair_frame in core/force_loop.cpp).
     const double br0 = x[3 * j] - xi0, br1 = x[3 * j + 1] - xi1, br2 = x[3 * j + 2] - xi2;
     const double distance = std::sqrt(br0 * br0 + br1 * br1 + br2 * br2);
     const double inverse_distance = 1.0 / distance;

@@ -103,6 +103,9 @@ class Simulation {
   // holds everything the next step reads.
   friend struct CheckpointAccess;
 
+  // The neighbour list when the skin is used up, else the wall and body
+  // contact lists alone when a wall or body moved by it.
+  void update_neighbours();
   void rebuild_neighbours();
   void rebuild_body_contacts();
   bool needs_rebuild() const;
@@ -112,6 +115,9 @@ class Simulation {
   void compute_body_contact_forces();
   void gather_forces();
   void integrate();
+  // Moves the walls and the rigid bodies, adds their works, and their kinetic
+  // energy to `kinetic`.
+  void integrate_walls_and_bodies(double& kinetic);
   void create_cohesive_links();
   // contact_margin (m): the non-linked pairs counted as contacts are those within it of touching.
   double estimate_critical_dt(double contact_margin) const;
