@@ -86,7 +86,8 @@ double clean(double x) { return x + 0.0; }  // prints -0 as 0
 // The whole table, or an InputError naming the row whose forces are not finite
 // (nothing is printed then).
 std::string play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows, const std::string& file) {
-  LinkDriver driver(setup.concrete, setup.steel, setup.link, setup.steel_link);
+  LinkDriver driver(setup.concrete, setup.steel, setup.link.r1_m, setup.link.r2_m, setup.link.d_init_m,
+                    setup.steel_link);
   std::string table = "u_m,F_n,F_s,M,state\n";
   for (const HistoryRow& row : rows) {
     const LinkDriver::Row out = driver.step_opening(row.opening, row.tangential, row.rotation);

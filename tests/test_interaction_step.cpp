@@ -41,11 +41,7 @@ TEST_P(DriverAgainstEngine, SameNormalForcesAtEveryStep) {
   ASSERT_EQ(sim.interactions.history[0].kind, InteractionKind::ConcreteLink);
   ASSERT_EQ(sim.interactions.history[0].d_init, d_init);
 
-  LinkDriverParams link;
-  link.r1_m = r;
-  link.r2_m = r;
-  link.d_init_m = d_init;
-  LinkDriver driver(sim.params.concrete, sim.params.steel, link, false);
+  LinkDriver driver(sim.params.concrete, sim.params.steel, r, r, d_init, false);
 
   // The history in units of the link's delta1, w_r and delta_p, worked out from
   // SPEC 3.1: past delta1 into BC, back, open past w_r from the plastic origin,

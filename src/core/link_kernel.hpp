@@ -32,6 +32,7 @@
 
 #include "core/vec.hpp"
 #include "laws/concrete_law.hpp"
+#include "laws/steel_params.hpp"
 
 namespace demcrete {
 

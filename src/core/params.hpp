@@ -1,4 +1,5 @@
-// Every model and run parameter, under the SPEC 3.8 names. The calibrated
+// Every model and run parameter, under the SPEC 3.8 names; the laws' own
+// parameters (laws/concrete_params.hpp, laws/steel_params.hpp) are composed here. The calibrated
 // defaults come from docs/calibration.md; each default and its reason is in
 // docs/model.md.
 #pragma once
@@ -8,47 +9,10 @@
 #include <vector>
 
 #include "core/vec.hpp"
+#include "laws/concrete_params.hpp"
+#include "laws/steel_params.hpp"
 
 namespace demcrete {
-
-enum class ConcreteLaw : std::uint8_t { Hardening, Brittle };
-// Where a compacted link's tension is measured from (SPEC 3.1: the plastic origin).
-enum class TensionOrigin : std::uint8_t { Plastic, Initial };
-
-struct ConcreteParams {            // [concrete]
-  ConcreteLaw law = ConcreteLaw::Hardening;
-  double density_kg_m3 = 2400.0;   // bulk density (SPEC 1): a packed DE has this / the solid fraction
-  double young_pa = 30e9;          // local E: K_n = E * R_avg
-  double ks_over_kn = 0.2;         // calibrated: f_c / E and Poisson's ratio (docs/calibration.md)
-  double cohesion_pa = 4e6;        // C
-  double friction_deg = 30.0;      // phi
-  double softening = 5.0;          // zeta
-  double tension_ratio = 0.1;      // gamma_t
-  double zeta1 = 10.0;
-  double zeta2 = 0.4;
-  double sigma_c1_pa = 50e6;       // calibrated: start of compaction, and f_c through the tensile limit
-  double eps_c2 = 0.02;            // calibrated: 650 MPa at eps_v 8-10 %
-  double unload_ratio = 2.0;       // kappa_u: not calibrated (no unloading data), docs/calibration.md
-  double rolling_stiffness = 2.0;  // beta_r, calibrated with eta: f_c
-  double moment_limit = 1.0;       // eta, calibrated with beta_r: f_c
-  double interaction_range = 1.45; // lambda, calibrated: Young's modulus (11.7 links per DE in the specimen)
-  bool shear_breaks_link = true;
-  // Contacts between concrete DEs (broken links, pairs never linked) compact on
-  // the envelope of SPEC 3.1 instead of staying elastic (docs/model-laws.md).
-  bool contact_hardening = true;
-  TensionOrigin tension_origin = TensionOrigin::Plastic;
-  // Contacts between concrete DEs transfer a moment too (SPEC 3.3's spring and
-  // limit with the contact's force); SPEC 3.4: none.
-  bool contact_moment = false;
-};
-
-struct SteelParams {               // [steel]
-  double young_pa = 200e9;
-  double yield_pa = 500e6;
-  double rupture_strain = 0.10;
-  double density_kg_m3 = 7850.0;
-  double hardening_ratio = 0.0;    // post-yield stiffness / K_n (0: perfectly plastic)
-};
 
 enum class NoseShape : std::uint8_t { Flat, Hemispherical, Ogive };
 // Uniaxial specimen ends: end layers of DEs clamped axially to the platens, or

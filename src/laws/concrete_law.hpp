@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/params.hpp"
 #include "core/vec.hpp"
+#include "laws/concrete_params.hpp"
 #include "laws/link_state.hpp"
 
 namespace demcrete {

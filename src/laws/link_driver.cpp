@@ -4,12 +4,12 @@
 
 namespace demcrete {
 
-LinkDriver::LinkDriver(const ConcreteParams& concrete, const SteelParams& steel, const LinkDriverParams& link,
-                       bool steel_link)
+LinkDriver::LinkDriver(const ConcreteParams& concrete, const SteelParams& steel, double r1, double r2,
+                       double d_init, bool steel_link)
     : law_(interaction_law(concrete, steel, std::tan(deg_to_rad(concrete.friction_deg)))),
-      r1_(link.r1_m),
-      r2_(link.r2_m),
-      d_init_(link.d_init_m > 0.0 ? link.d_init_m : link.r1_m + link.r2_m),
+      r1_(r1),
+      r2_(r2),
+      d_init_(d_init > 0.0 ? d_init : r1 + r2),
       // The contact a broken link becomes: K_n = E R_avg with the E of its pair
       // (SPEC 3.4): the steel's between the two DEs of a rebar link.
       contact_young_(steel_link ? steel.young_pa : concrete.young_pa),

@@ -5,16 +5,19 @@
 // loop calls: the same link law, the same rupture into a contact, the same
 // energy terms.
 #pragma once
-#include "core/params.hpp"
+#include "laws/concrete_params.hpp"
 #include "laws/interaction_step.hpp"
+#include "laws/steel_params.hpp"
 
 namespace demcrete {
 
 class LinkDriver {
  public:
-  // A cohesive link at rest at D_init (link.d_init_m, or r1 + r2 when 0): a
-  // concrete link (SPEC 3.1-3.3), or a rebar link with steel_link (SPEC 3.6).
-  LinkDriver(const ConcreteParams& concrete, const SteelParams& steel, const LinkDriverParams& link, bool steel_link);
+  // A cohesive link between DEs of radii r1, r2, at rest at D_init (r1 + r2 when
+  // d_init is 0, as link.d_init_m): a concrete link (SPEC 3.1-3.3), or a rebar
+  // link with steel_link (SPEC 3.6).
+  LinkDriver(const ConcreteParams& concrete, const SteelParams& steel, double r1, double r2, double d_init,
+             bool steel_link);
 
   // What one step gives: F_n (SPEC sign, > 0 tension), the shear force along y
   // and the moment about z on the second DE, and the state as reported (broken

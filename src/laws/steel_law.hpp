@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/params.hpp"
 #include "core/vec.hpp"
+#include "laws/steel_params.hpp"
 #include "laws/concrete_law.hpp"  // ShearMomentOutcome, scale_to_limit
 #include "laws/link_state.hpp"
 
