@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "exit_status.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/input_bounds.hpp"
@@ -132,7 +133,7 @@ class Search {
 };
 
 int ballistic_limit(const BallisticOptions& o) {
-  try {
+  return with_exit_status([&]() -> int {
     if (o.key != "missile.velocity_m_s" && o.key != "missile.mass_kg")
       throw InputError("--vary", -1, "the ballistic limit is searched on missile.velocity_m_s or missile.mass_kg");
     const std::size_t comma = o.range.find(',');
@@ -219,13 +220,7 @@ int ballistic_limit(const BallisticOptions& o) {
                 result["limit"].get<double>(), result["bracket"][0].get<double>(), result["bracket"][1].get<double>(),
                 search.runs(), (folder / "ballistic_limit.json").c_str());
     return 0;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", e.formatted().c_str());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: internal: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 
 #include "analysis/formulae.hpp"
 #include "commands.hpp"
+#include "exit_status.hpp"
 #include "core/error.hpp"
 
 namespace demcrete::app {
@@ -167,11 +168,11 @@ nlohmann::ordered_json fullard(const FormulaOptions& o) {
 }
 
 int run_formula(const FormulaOptions& o) {
-  try {
+  return with_exit_status([&]() -> int {
     if (!o.extras.empty()) {
       const std::string& first = o.extras.front();
       const bool is_option = first.rfind("-", 0) == 0;
-      throw InputError(is_option ? printable(first, 60) : "formula", 0,
+      throw InputError(is_option ? printable(first, 60) : "formula", -1,
                        is_option ? "unknown option; see demcrete formula --help for the options"
                                  : "unexpected argument " + quote_input(first) +
                                        "; expected options --name value after the formula");
@@ -182,9 +183,9 @@ int run_formula(const FormulaOptions& o) {
     } else if (o.formula == "fullard") {
       out = fullard(o);
     } else if (o.formula.empty()) {
-      throw InputError("formula", 0, "missing the formula name; expected li-chen or fullard");
+      throw InputError("formula", -1, "missing the formula name; expected li-chen or fullard");
     } else {
-      throw InputError("formula", 0,
+      throw InputError("formula", -1,
                        "unknown formula " + quote_input(o.formula) + "; expected li-chen or fullard");
     }
     // Inputs within their bounds can still give an overflow (a huge mass on a
@@ -196,15 +197,7 @@ int run_formula(const FormulaOptions& o) {
                              " for these inputs; expected inputs of a real missile and target");
     std::cout << out.dump(2) << '\n';
     return 0;
-  } catch (const InputError& e) {
-    // Options have no line: "error: --mass_kg: ...".
-    std::cerr << (e.line() > 0 ? e.formatted() : "error: " + printable(e.file()) + ": " + printable(e.what(), 1000))
-              << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: formula: internal failure: " << e.what() << '\n';
-    return 1;
-  }
+  });
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "exit_status.hpp"
 #include "core/error.hpp"
 #include "core/params.hpp"
 #include "io/input_bounds.hpp"
@@ -106,20 +107,14 @@ std::string play_history(const DriverSetup& setup, const std::vector<HistoryRow>
 }
 
 int run_law(const LawOptions& options) {
-  try {
+  return with_exit_status([&]() -> int {
     DriverSetup setup;
     for (const std::string& assignment : options.sets) apply_set(setup, assignment);
     const auto rows = read_history_csv(options.history_file);  // all input checked before any output
     std::fputs(play_history(setup, rows, options.history_file).c_str(), stdout);
     std::fflush(stdout);
     return 0;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", e.formatted().c_str());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: internal: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace

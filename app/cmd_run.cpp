@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "commands.hpp"
+#include "exit_status.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -65,7 +66,7 @@ int run(const RunOptions& o) {
     std::fputs(describe_parameters().c_str(), stdout);
     return 0;
   }
-  try {
+  return with_exit_status([&]() -> int {
     const bool restart = !o.restart.empty();
     if (restart && (!o.scenario.empty() || !o.out.empty() || !o.sets.empty()))
       throw InputError("--restart", 0, "takes the scenario, its --set overrides and the folder from the checkpoint; "
@@ -141,19 +142,7 @@ int run(const RunOptions& o) {
     }
     folder.finish();
     return 0;
-  } catch (const CheckpointError& e) {
-    std::fprintf(stderr, "%s\n", e.formatted().c_str());
-    return 2;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", e.formatted().c_str());
-    return 2;
-  } catch (const DivergedError& e) {
-    std::fprintf(stderr, "%s\n", e.formatted().c_str());
-    return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: internal: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "exit_status.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/input_bounds.hpp"
@@ -52,7 +53,7 @@ struct SweepOptions {
 };
 
 int sweep(const SweepOptions& o) {
-  try {
+  return with_exit_status([&]() -> int {
     if (o.jobs < 1) throw InputError("--jobs", -1, "must be at least 1");
     const std::vector<VariedKey> varied = parse_vary(o.vary, o.sets);
     const std::vector<SweepPoint> points = sweep_points(varied);
@@ -151,13 +152,7 @@ int sweep(const SweepOptions& o) {
       return 1;
     }
     return 0;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", e.formatted().c_str());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: internal: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // Each subcommand registers itself on the CLI11 app; its callback stores the
-// process exit status (0 ok, 2 bad input, 1 internal failure) in `status`.
+// process exit status (app/exit_status.hpp) in `status`.
 #pragma once
 namespace CLI { class App; }
 

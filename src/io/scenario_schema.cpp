@@ -289,9 +289,12 @@ const std::vector<Rule<Params>>& param_rules() {
     constexpr std::int64_t kAnyBelow = std::numeric_limits<std::int64_t>::min();
     std::vector<Rule<Params>> r;
 
-    r.push_back(choice("simulation.type", field(&P::simulation, &Sim::type),
-                       {{"free", "free"}, {"impact", "impact"}, {"uniaxial", "uniaxial"},
-                        {"hydrostatic", "hydrostatic"}, {"tension", "tension"}}));
+    std::vector<std::pair<std::string, std::string>> types{
+#define DEMCRETE_SCENARIO_TYPE(name, prepare, check) {#name, #name},
+#include "scenario/type_table.hpp"
+#undef DEMCRETE_SCENARIO_TYPE
+    };
+    r.push_back(choice("simulation.type", field(&P::simulation, &Sim::type), std::move(types)));
     r.push_back(plain_name("simulation.name", field(&P::simulation, &Sim::name)));
     r.push_back(real("simulation.duration_s", field(&P::simulation, &Sim::duration_s), open_closed(0.0, B::kMaxDuration_s)));
     r.push_back(integer("simulation.steps", field(&P::simulation, &Sim::steps), 1, B::kMaxSteps));
@@ -307,8 +310,9 @@ const std::vector<Rule<Params>>& param_rules() {
     r.push_back(real("simulation.checkpoint_every_s", field(&P::simulation, &Sim::checkpoint_every_s), closed(0.0, 1e7)));
     r.push_back(integer("simulation.checkpoint_every_steps", field(&P::simulation, &Sim::checkpoint_every_steps), 0, B::kMaxSteps));
 
-    r.push_back(choice("concrete.law", field(&P::concrete, &Con::law),
-                       {{"hardening", ConcreteLaw::Hardening}, {"brittle", ConcreteLaw::Brittle}}));
+    std::vector<std::pair<std::string, ConcreteLaw>> laws;  // the table of laws/concrete_params.hpp
+    for (const ConcreteLawName& entry : kConcreteLaws) laws.emplace_back(entry.name, entry.law);
+    r.push_back(choice("concrete.law", field(&P::concrete, &Con::law), std::move(laws)));
     r.push_back(real("concrete.density_kg_m3", field(&P::concrete, &Con::density_kg_m3), density()));
     r.push_back(real("concrete.young_pa", field(&P::concrete, &Con::young_pa), modulus()));
     r.push_back(real("concrete.ks_over_kn", field(&P::concrete, &Con::ks_over_kn), factor_or_zero()));

@@ -7,7 +7,24 @@
 
 namespace demcrete {
 
+// The concrete laws by name (`concrete.law`): the schema's choices, --keys and the
+// summary's concrete_law come from this table. A law is a branch of the concrete
+// law's functions (laws/concrete_law.*), its lane in core/link_kernel.cpp, its
+// line here, its test and its section in docs/model-laws.md.
 enum class ConcreteLaw : std::uint8_t { Hardening, Brittle };
+struct ConcreteLawName {
+  const char* name;
+  ConcreteLaw law;
+};
+inline constexpr ConcreteLawName kConcreteLaws[] = {
+    {"hardening", ConcreteLaw::Hardening},  // elastic / bilinear hardening / damage (SPEC 3.1-3.3)
+    {"brittle", ConcreteLaw::Brittle},      // elastic-brittle (SPEC 3.5)
+};
+inline const char* concrete_law_name(ConcreteLaw law) {
+  for (const ConcreteLawName& entry : kConcreteLaws)
+    if (entry.law == law) return entry.name;
+  return "?";
+}
 // Where a compacted link's tension is measured from (SPEC 3.1: the plastic origin).
 enum class TensionOrigin : std::uint8_t { Plastic, Initial };
 

@@ -83,32 +83,12 @@ class FreeRun : public PreparedRun {
 
 std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario) { return std::make_unique<FreeRun>(scenario); }
 
-void check_run(const Scenario& scenario) {
-  const std::string& type = scenario.params.simulation.type;
-  if (type == "free") {
-    // The particle file is read whole, each row checked; an FCC block is not placed.
-    if (!scenario.params.particles.file.empty())
-      read_particles_csv(scenario.params.particles.file);
-    else
-      check_fcc_block(scenario);
-  } else if (type == "impact") {
-    check_impact(scenario);
-  } else if (type == "tension") {
-    check_tension(scenario);
-  } else if (type != "uniaxial" && type != "hydrostatic") {
-    throw InputError(scenario.file, 0, "internal: simulation.type \"" + type + "\" has no runner");
-  }
-}
-
-std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario) {
-  const std::string& type = scenario.params.simulation.type;
-  if (type == "free") return prepare_free(scenario);
-  if (type == "uniaxial") return prepare_uniaxial(scenario);
-  if (type == "hydrostatic") return prepare_hydrostatic(scenario);
-  if (type == "tension") return prepare_tension(scenario);
-  if (type == "impact") return prepare_impact(scenario);
-  throw InputError(scenario.file, 0,
-                   "internal: simulation.type \"" + type + "\" has no runner");
+void check_free(const Scenario& scenario) {
+  // The particle file is read whole, each row checked; an FCC block is not placed.
+  if (!scenario.params.particles.file.empty())
+    read_particles_csv(scenario.params.particles.file);
+  else
+    check_fcc_block(scenario);
 }
 
 }  // namespace demcrete

@@ -316,7 +316,7 @@ class ImpactRun : public PreparedRun {
     const Params& p = sim_.params;
     const double v_end = missile_velocity();
     const bool perforated = max_penetration_ >= thickness_;
-    j["concrete_law"] = p.concrete.law == ConcreteLaw::Hardening ? "hardening" : "brittle";
+    j["concrete_law"] = concrete_law_name(p.concrete.law);
     j["max_penetration_m"] = max_penetration_;
     j["time_of_max_penetration_s"] = time_of_max_penetration_;
     j["perforated"] = perforated;

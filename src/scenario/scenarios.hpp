@@ -20,12 +20,15 @@ class PreparedRun {
   virtual nlohmann::json run(const RunSettings& settings) = 0;
 };
 
+// The runner of the scenario's simulation.type (scenario/types.hpp).
 std::unique_ptr<PreparedRun> prepare_run(const Scenario& scenario);
 
 // The checks of prepare_run that need nothing built (no packing, no slab, no DE
 // placed; a particle file is read and its rows checked): throws the InputError
 // prepare_run would, else returns. `demcrete run --check`.
 void check_run(const Scenario& scenario);
+
+// Each type's prepare_X and check_X, listed by name in scenario/types.cpp.
 
 // simulation.type = "free": DEs imported from CSV, walls, gravity, optional cohesive links.
 std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario);
@@ -40,6 +43,7 @@ std::unique_ptr<PreparedRun> prepare_tension(const Scenario& scenario);
 std::unique_ptr<PreparedRun> prepare_impact(const Scenario& scenario);
 
 // The parts of check_run for one type, also run first by its prepare_*.
+void check_free(const Scenario& scenario);     // the particle file's rows, or the FCC block
 void check_impact(const Scenario& scenario);   // the slab's geometry, missile and rebar
 void check_tension(const Scenario& scenario);  // clamped ends
 
