@@ -127,6 +127,8 @@ nlohmann::ordered_json li_chen(const FormulaOptions& o) {
   out["k"] = r.k;
   out["S"] = r.S;
   out["N_star"] = r.N_star;
+  out["seed_eq13_x_m"] = r.seed_eq13_x_m;  // the paper's appendix Eq. 13 as printed, for x/d < 5
+  out["seed_eq13_x_over_d"] = r.seed_eq13_x_over_d;
   return out;
 }
 

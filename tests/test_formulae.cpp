@@ -180,6 +180,21 @@ TEST(LiChen, BranchSwitchIsContinuous) {
   EXPECT_NEAR(above.x_over_d - below.x_over_d, 0.0, 1e-5);
 }
 
+// The seed's Eq. 13 as printed, on the clean flat case of FlatShallowByHand (I = 0.4,
+// N = 8, k = 0.707): the inner term is 1.069410 / 1.05 * 0.900183 * 0.4 = 0.366728
+// (the square of the SPEC's shallow x/d), and 1.628 * 0.366728^1.395 = 1.628 * 0.246752
+// = 0.401712.
+TEST(LiChen, SeedEquation13AsPrintedByHand) {
+  const LiChenResult r = li_chen_penetration(clean_case(120.0, NoseShape::Flat));
+  const double inner = 4.0 * 0.707 / pi * 0.4 * (1.0 + 0.707 * pi / 32.0) / (1.0 + 0.4 / 8.0);
+  EXPECT_NEAR(inner, 0.366728, 1e-6);
+  EXPECT_NEAR(std::pow(inner, 1.395), 0.246752, 1e-6);
+  EXPECT_NEAR(r.seed_eq13_x_over_d, 0.401712, 1e-6);
+  EXPECT_NEAR(r.seed_eq13_x_m, 0.1 * r.seed_eq13_x_over_d, 1e-13);
+  // At the SPEC 8 check case of 100 kg (x/d = 0.46 by SPEC 8), Eq. 13 gives 0.188.
+  EXPECT_NEAR(li_chen_penetration(li_chen_case(100.0, 90.0, 0.2)).seed_eq13_x_over_d, 0.1876, 0.0005);
+}
+
 TEST(LiChen, DepthGrowsWithVelocity) {
   double previous = 0.0;
   for (double v = 20.0; v <= 600.0; v += 20.0) {

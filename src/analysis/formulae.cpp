@@ -110,6 +110,12 @@ double li_chen_deep_x_over_d(double impact_I, double geometry_N, double k) {
          k;
 }
 
+double li_chen_seed_eq13_x_over_d(double impact_I, double geometry_N, double k) {
+  const double pi = std::numbers::pi;
+  const double inner = (1.0 + k * pi / (4.0 * geometry_N)) / (1.0 + impact_I / geometry_N) * (4.0 * k / pi) * impact_I;
+  return 1.628 * std::pow(inner, 1.395);
+}
+
 LiChenResult li_chen_penetration(const LiChenInput& in) {
   validate(in);
   const double d = in.diameter_m;
@@ -135,6 +141,8 @@ LiChenResult li_chen_penetration(const LiChenInput& in) {
     out.branch = "deep";
   }
   out.x_m = out.x_over_d * d;
+  out.seed_eq13_x_over_d = li_chen_seed_eq13_x_over_d(out.impact_function_I, out.geometry_function_N, out.k);
+  out.seed_eq13_x_m = out.seed_eq13_x_over_d * d;
   return out;
 }
 

@@ -31,6 +31,10 @@ struct LiChenResult {
   double k = 0.0;                           // 0.707 + h/d
   double S = 0.0;                           // 72 f_c^-0.5, f_c in MPa
   double N_star = 0.0;                      // nose shape factor
+  // The seed's appendix Eq. 13 as printed (li_chen_seed_eq13_x_over_d), beside SPEC 8's
+  // corrected forms; the seed states it for x/d < 5.
+  double seed_eq13_x_over_d = 0.0;
+  double seed_eq13_x_m = 0.0;
 };
 
 // Li & Chen (2003), SPEC 8. Throws InputError on invalid input.
@@ -44,6 +48,11 @@ double li_chen_nose_length_m(NoseShape nose, double diameter_m, double crh);
 // respectively; both give exactly k at I = pi k / 4, the switch point.
 double li_chen_shallow_x_over_d(double impact_I, double geometry_N, double k);
 double li_chen_deep_x_over_d(double impact_I, double geometry_N, double k);
+// The seed's (the paper's) appendix Eq. 13, its "shallow penetration, x/d < 5" form, as
+// printed: x/d = 1.628 ((1 + k pi / 4N) / (1 + I/N) (4k / pi) I)^1.395. SPEC 8 keeps the
+// two branches above instead; the sweep plots both (docs/validation.md).
+inline constexpr double kLiChenSeedEq13Range = 5.0;  // x/d below which the seed states it
+double li_chen_seed_eq13_x_over_d(double impact_I, double geometry_N, double k);
 
 struct FullardInput {
   double mass_kg = 0.0;

@@ -400,6 +400,7 @@ class ImpactRun : public PreparedRun {
                      {"li_chen_x_m", li.x_m},
                      {"li_chen_x_over_d", li.x_over_d},
                      {"li_chen_branch", li.branch},
+                     {"li_chen_seed_eq13_x_m", li.seed_eq13_x_m},
                      {"fullard_ballistic_limit_m_s", fullard_ballistic_limit_m_s(fu)},
                      {"reinforcement_pct", reinforcement}};
   }
