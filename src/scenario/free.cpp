@@ -59,7 +59,10 @@ class FreeRun : public PreparedRun {
     }
   }
 
-  nlohmann::json run(const RunSettings& settings) override {
+  Simulation& simulation() override { return sim_; }
+
+ protected:
+  LoopControl start(const RunSettings&) override {
     sim_.initialise();
     const SimulationParams& sp = sim_.params.simulation;
     LoopControl control = loop_control(sp, sim_.dt, steps_for(sp, sim_.dt), 500, 20);
@@ -68,10 +71,13 @@ class FreeRun : public PreparedRun {
       for (int a = 0; a < 3; ++a)
         control.columns.push_back({fmt::format("wall{}_force_{}_n", w, "xyz"[a]),
                                    [w, a](const Simulation& s) { return s.walls[w].force[a]; }});
-    const LoopResult loop = run_loop(sim_, control, settings);
-    write_final_csv((std::filesystem::path(settings.out_dir) / "final.csv").string(), sim_);
+    return control;
+  }
+
+  nlohmann::json conclude(const LoopResult& loop, const std::string& out) override {
+    write_final_csv((std::filesystem::path(out) / "final.csv").string(), sim_);
     nlohmann::json summary = standard_summary(sim_, loop, sim_.params.simulation.name, "free");
-    if (!settings.quiet) std::fputs(performance_report(sim_, loop).c_str(), stdout);
+    if (!settings().quiet) std::fputs(performance_report(sim_, loop).c_str(), stdout);
     return summary;
   }
 

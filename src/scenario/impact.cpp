@@ -62,6 +62,27 @@ constexpr std::uint8_t kSpanRegion = 0, kBorderRegion = 1, kMissileRegion = 2, k
 // Volume of a bar segment one DE diameter long (pi r^2 2r) over the DE's (4/3 pi r^3).
 constexpr double kRebarSegmentOverSphere = 1.5;
 
+// The largest fractions of links in hardening and in tension over the samples,
+// and the statistics of the last one.
+struct LinkMaxima {
+  double hardening = 0.0, time_of_hardening = 0.0;
+  double tension = 0.0, time_of_tension = 0.0;
+  LinkStatistics final_stats;
+
+  void track(const Simulation& s, const LinkStatistics& st) {
+    const double h = st.hardening_fraction(), t = st.tension_fraction();
+    if (h > hardening) {
+      hardening = h;
+      time_of_hardening = s.time;
+    }
+    if (t > tension) {
+      tension = t;
+      time_of_tension = s.time;
+    }
+    final_stats = st;
+  }
+};
+
 class ImpactRun : public PreparedRun {
  public:
   explicit ImpactRun(const Scenario& scenario) {
@@ -130,7 +151,10 @@ class ImpactRun : public PreparedRun {
   // Force of the slab on the missile against its motion (> 0 when it brakes).
   double missile_force() const { return -sim_.bodies[0].force.dot(direction_); }
 
-  nlohmann::json run(const RunSettings& settings) override {
+  Simulation& simulation() override { return sim_; }
+
+ protected:
+  LoopControl start(const RunSettings& settings) override {
     const Params& p = sim_.params;
     if (!settings.quiet) {
       print_packing(model_.packing);
@@ -167,20 +191,19 @@ class ImpactRun : public PreparedRun {
                                  return n;
                                }});
     // The link-state maxima come from the statistics each series sample computes.
-    add_standard_outputs(control, true, [this](const Simulation& s, const LinkStatistics& st) { track_fractions(s, st); });
+    add_standard_outputs(control, true, [this](const Simulation& s, const LinkStatistics& st) { maxima_.track(s, st); });
 
     const fs::path out(settings.out_dir);
     fs::create_directories(out / "sections");
-    std::size_t next_section = 0;
-    control.observe = [&](const Simulation& s) {
+    control.observe = [this, out](const Simulation& s) {
       const double pen = penetration();
       if (pen > max_penetration_) {
         max_penetration_ = pen;
         time_of_max_penetration_ = s.time;
       }
-      while (next_section < std::size(kSectionTimes) && s.time >= kSectionTimes[next_section] - 0.5 * s.dt) {
-        write_section(out / "sections", kSectionTimes[next_section]);
-        ++next_section;
+      while (next_section_ < std::size(kSectionTimes) && s.time >= kSectionTimes[next_section_] - 0.5 * s.dt) {
+        write_section(out / "sections", kSectionTimes[next_section_]);
+        ++next_section_;
       }
     };
     // Early stop: the missile has been at rest or moving back (velocity along its
@@ -205,45 +228,53 @@ class ImpactRun : public PreparedRun {
       return false;
     };
     // What observe and stop accumulate, for the checkpoints.
-    control.save_state = [&](std::map<std::string, std::vector<double>>& state) {
-      state["next_section"] = {static_cast<double>(next_section)};
+    control.save_state = [this](std::map<std::string, std::vector<double>>& state) {
+      state["next_section_"] = {static_cast<double>(next_section_)};
       state["rest_since_s"] = {rest_since_};
       state["max_penetration"] = {max_penetration_, time_of_max_penetration_};
-      state["hardening_max"] = {hardening_max_, time_of_hardening_max_};
-      state["tension_max"] = {tension_max_, time_of_tension_max_};
+      state["hardening_max"] = {maxima_.hardening, maxima_.time_of_hardening};
+      state["tension_max"] = {maxima_.tension, maxima_.time_of_tension};
     };
-    control.restore_state = [&](const std::map<std::string, std::vector<double>>& state) {
+    control.restore_state = [this, &settings](const std::map<std::string, std::vector<double>>& state) {
       auto values = [&](const std::string& name, std::size_t n) {
         const auto it = state.find(name);
         if (it == state.end() || it->second.size() != n)
           throw CheckpointError(settings.restart_from, "damaged: no scenario_state " + name + " of " + std::to_string(n));
         return it->second;
       };
-      next_section = static_cast<std::size_t>(values("next_section", 1)[0]);
+      next_section_ = static_cast<std::size_t>(values("next_section_", 1)[0]);
       rest_since_ = values("rest_since_s", 1)[0];
       const auto pen = values("max_penetration", 2), hard = values("hardening_max", 2), tens = values("tension_max", 2);
       max_penetration_ = pen[0], time_of_max_penetration_ = pen[1];
-      hardening_max_ = hard[0], time_of_hardening_max_ = hard[1];
-      tension_max_ = tens[0], time_of_tension_max_ = tens[1];
+      maxima_.hardening = hard[0], maxima_.time_of_hardening = hard[1];
+      maxima_.tension = tens[0], maxima_.time_of_tension = tens[1];
     };
-    const LoopResult loop = run_loop(sim_, control, settings);
-    track_fractions(sim_, link_statistics(sim_));
+    return control;
+  }
+
+  nlohmann::json conclude(const LoopResult& loop, const std::string& out_dir) override {
+    const Params& p = sim_.params;
+    const fs::path out(out_dir);
+    // The final state counted on a copy: the run may go on after this.
+    LinkMaxima maxima = maxima_;
+    maxima.track(sim_, link_statistics(sim_));
+    fs::create_directories(out / "sections");
     write_section(out / "sections", -1.0);
     write_final_csv((out / "final.csv").string(), sim_);
     write_damage_csv((out / "damage.csv").string());
 
     nlohmann::json j = standard_summary(sim_, loop, p.simulation.name, "impact");
-    summarise(j);
+    summarise(j, maxima);
     j["packing"] = packing_report(model_.packing, p.packing);
-    if (!settings.quiet) {
+    if (!settings().quiet) {
       std::fputs(performance_report(sim_, loop).c_str(), stdout);
       const bool perforated = j["perforated"];
       std::printf("impact: %s; residual velocity %.4g m/s; maximum penetration %.4g mm of %.4g mm; "
                   "links in hardening max %.3g %% (ever %.3g %%), in tension max %.3g %%, broken %.3g %%; "
                   "wall time %.1f s\n",
                   perforated ? "PERFORATED" : "not perforated", static_cast<double>(j["residual_velocity_m_s"]),
-                  1e3 * max_penetration_, 1e3 * thickness_, 100.0 * hardening_max_,
-                  100.0 * static_cast<double>(j["hardening_fraction_ever"]), 100.0 * tension_max_,
+                  1e3 * max_penetration_, 1e3 * thickness_, 100.0 * maxima.hardening,
+                  100.0 * static_cast<double>(j["hardening_fraction_ever"]), 100.0 * maxima.tension,
                   100.0 * static_cast<double>(j["broken_fraction"]), loop.wall_s);
       if (!loop.stop_reason.empty()) std::printf("stopped early: %s\n", loop.stop_reason.c_str());
     }
@@ -251,19 +282,6 @@ class ImpactRun : public PreparedRun {
   }
 
  private:
-  void track_fractions(const Simulation& s, const LinkStatistics& st) {
-    const double hardening = st.hardening_fraction(), tension = st.tension_fraction();
-    if (hardening > hardening_max_) {
-      hardening_max_ = hardening;
-      time_of_hardening_max_ = s.time;
-    }
-    if (tension > tension_max_) {
-      tension_max_ = tension;
-      time_of_tension_max_ = s.time;
-    }
-    final_stats_ = st;
-  }
-
   // The DEs cut by the mid-plane y = Ly/2 and the links whose midpoint lies
   // within r_max of it, at time t (t < 0: the end of the run).
   void write_section(const fs::path& dir, double t) const {
@@ -312,7 +330,7 @@ class ImpactRun : public PreparedRun {
     write_text_atomically(path, text);
   }
 
-  void summarise(nlohmann::json& j) const {
+  void summarise(nlohmann::json& j, const LinkMaxima& maxima) const {
     const Params& p = sim_.params;
     const double v_end = missile_velocity();
     const bool perforated = max_penetration_ >= thickness_;
@@ -323,14 +341,15 @@ class ImpactRun : public PreparedRun {
     j["residual_velocity_m_s"] = perforated ? std::max(0.0, v_end) : 0.0;
     j["missile_final_velocity_m_s"] = v_end;
     j["final_penetration_m"] = penetration();
-    j["hardening_fraction_max"] = hardening_max_;
-    j["time_of_hardening_fraction_max_s"] = time_of_hardening_max_;
-    j["hardening_fraction_ever"] = final_stats_.fraction(final_stats_.ever_hardened);
-    j["tension_fraction_max"] = tension_max_;
-    j["time_of_tension_fraction_max_s"] = time_of_tension_max_;
-    j["broken_fraction"] = final_stats_.fraction(final_stats_.broken);
-    j["broken_in_shear_fraction"] = final_stats_.fraction(final_stats_.broken_in_shear);
-    j["n_concrete_links_initial"] = final_stats_.initial_cohesive;
+    const LinkStatistics& st = maxima.final_stats;
+    j["hardening_fraction_max"] = maxima.hardening;
+    j["time_of_hardening_fraction_max_s"] = maxima.time_of_hardening;
+    j["hardening_fraction_ever"] = st.fraction(st.ever_hardened);
+    j["tension_fraction_max"] = maxima.tension;
+    j["time_of_tension_fraction_max_s"] = maxima.time_of_tension;
+    j["broken_fraction"] = st.fraction(st.broken);
+    j["broken_in_shear_fraction"] = st.fraction(st.broken_in_shear);
+    j["n_concrete_links_initial"] = st.initial_cohesive;
 
     // Concrete thrown out beyond either face by more than the largest radius.
     double scabbed = 0.0, spalled = 0.0;
@@ -414,9 +433,8 @@ class ImpactRun : public PreparedRun {
   double face_z_ = 0.0, rear_z_ = 0.0, thickness_ = 0.0, missile_length_ = 0.0;
   double rest_since_ = -1.0;  // s, time since which the missile has been at rest (< 0: moving)
   double max_penetration_ = 0.0, time_of_max_penetration_ = 0.0;
-  double hardening_max_ = 0.0, time_of_hardening_max_ = 0.0;
-  double tension_max_ = 0.0, time_of_tension_max_ = 0.0;
-  LinkStatistics final_stats_;
+  std::size_t next_section_ = 0;  // the next of kSectionTimes to write
+  LinkMaxima maxima_;
 };
 
 }  // namespace

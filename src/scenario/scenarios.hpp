@@ -11,13 +11,48 @@
 
 namespace demcrete {
 
+class RunSession;
+
 // Builds everything the run needs, reading every input file: throws
 // InputError on bad input, before any output is written.
+//
+// A run is begun, advanced and finished; run() does the three in a row, as
+// `demcrete run` does, and a caller stepping it itself (the Python module)
+// computes the same bits, since the loop is the same RunSession either way.
 class PreparedRun {
  public:
-  virtual ~PreparedRun() = default;
-  // Runs and returns summary.json's content; writes series, VTK, final.csv, plots.
-  virtual nlohmann::json run(const RunSettings& settings) = 0;
+  PreparedRun();
+  virtual ~PreparedRun();
+  // Runs to the end and returns summary.json's content; writes series, VTK, final.csv.
+  nlohmann::json run(const RunSettings& settings);
+
+  // Initialises the simulation, opens series.csv and vtk/ in settings.out_dir and
+  // samples t = 0 (or continues from settings.restart_from). Once only.
+  void begin(const RunSettings& settings);
+  bool begun() const { return session_ != nullptr; }
+  // Up to `steps` more steps of the loop (fewer at its end); returns how many ran.
+  std::int64_t advance(std::int64_t steps);
+  // The loop has ended (its last step, an early stop, a signal): advance does nothing.
+  bool done() const;
+  const RunSession& session() const { return *session_; }
+  // The end-of-run outputs for the current state (final.csv and the type's own
+  // files) into `out_dir`, and summary.json's content. May be called again after
+  // more steps: it changes nothing the loop goes on with.
+  nlohmann::json finish(const std::string& out_dir);
+
+  virtual Simulation& simulation() = 0;
+  const RunSettings& settings() const { return settings_; }
+
+ protected:
+  // The type's loop (columns, stop test, observers) for the initialised
+  // simulation; `settings` is the run's (it lives as long as the run).
+  virtual LoopControl start(const RunSettings& settings) = 0;
+  // The type's end-of-run outputs into `out` and its summary, after `loop`.
+  virtual nlohmann::json conclude(const LoopResult& loop, const std::string& out) = 0;
+
+ private:
+  RunSettings settings_;
+  std::unique_ptr<RunSession> session_;
 };
 
 // The runner of the scenario's simulation.type (scenario/types.hpp).

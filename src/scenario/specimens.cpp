@@ -196,7 +196,10 @@ class UniaxialRun : public PreparedRun {
     return surface_.empty() ? 0.0 : sign_ * sum / surface_.size();
   }
 
-  nlohmann::json run(const RunSettings& settings) override {
+  Simulation& simulation() override { return sim_; }
+
+ protected:
+  LoopControl start(const RunSettings& settings) override {
     if (!settings.quiet) print_packing(packing_);
     sim_.initialise();
     const SpecimenParams& sp = sim_.params.specimen;
@@ -246,13 +249,18 @@ class UniaxialRun : public PreparedRun {
       if (peak.size() != 2) throw CheckpointError(settings.restart_from, "damaged: scenario_state peak");
       peak_ = peak[0], strain_at_peak_ = peak[1];
     };
-    const LoopResult loop = run_loop(sim_, control, settings);
-    write_final_csv((std::filesystem::path(settings.out_dir) / "final.csv").string(), sim_);
+    return control;
+  }
+
+  nlohmann::json conclude(const LoopResult& loop, const std::string& out) override {
+    const SpecimenParams& sp = sim_.params.specimen;
+    write_final_csv((std::filesystem::path(out) / "final.csv").string(), sim_);
     nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, tension_ ? "tension" : "uniaxial");
     // Quasi-static check on the loading branch, from half the peak stress to the
     // peak (the start-up wave of the platen has passed): kinetic / elastic energy.
+    double kinetic_ratio = 0.0;
     for (std::size_t k = 0; k < stress_.size() && strain_[k] <= strain_at_peak_; ++k)
-      if (stress_[k] >= 0.5 * peak_ && elastic_[k] > 0.0) kinetic_ratio_ = std::max(kinetic_ratio_, kinetic_[k] / elastic_[k]);
+      if (stress_[k] >= 0.5 * peak_ && elastic_[k] > 0.0) kinetic_ratio = std::max(kinetic_ratio, kinetic_[k] / elastic_[k]);
     double strain_40 = 0.0;
     const double young = secant_at_fraction(strain_, stress_, 0.4 * peak_, &strain_40);
     // The modulus and Poisson's ratio from the extensometer (the middle half,
@@ -272,17 +280,17 @@ class UniaxialRun : public PreparedRun {
     j["gauge_length_m"] = gauge_length0_;
     j["poisson_ratio"] = gauge_40 > 0 ? lateral_40 / gauge_40 : 0.0;
     j["strain_at_peak"] = strain_at_peak_;
-    j["kinetic_to_elastic_energy_max"] = kinetic_ratio_;
+    j["kinetic_to_elastic_energy_max"] = kinetic_ratio;
     j["specimen"] = {{"diameter_m", sp.diameter_m},
                      {"height_m", height0_},
                      {"strain_rate_s", sp.strain_rate_s},
                      {"ends", clamped() ? "clamped" : "walls"},
                      {"clamped_des", clamped_[0].size() + clamped_[1].size()}};
     j["packing"] = packing_report(packing_, sim_.params.packing);
-    if (!settings.quiet) {
+    if (!settings().quiet) {
       std::fputs(performance_report(sim_, loop).c_str(), stdout);
       std::printf("%s %.2f MPa at strain %.4f %%, E %.2f GPa (middle half; %.2f GPa from the platens), nu %.3f, max kinetic/elastic %.3g\n",
-                  tension_ ? "tension: f_t" : "uniaxial: f_c", peak_ / 1e6, 100 * strain_at_peak_, young_gauge / 1e9, young / 1e9, j["poisson_ratio"].get<double>(), kinetic_ratio_);
+                  tension_ ? "tension: f_t" : "uniaxial: f_c", peak_ / 1e6, 100 * strain_at_peak_, young_gauge / 1e9, young / 1e9, j["poisson_ratio"].get<double>(), kinetic_ratio);
     }
     return j;
   }
@@ -299,7 +307,7 @@ class UniaxialRun : public PreparedRun {
   double clamp_length0_ = 0;
   double gauge_length0_ = 0;
   std::vector<double> strain_, stress_, lateral_, gauge_strain_, kinetic_, elastic_;
-  double peak_ = 0, strain_at_peak_ = 0, kinetic_ratio_ = 0;
+  double peak_ = 0, strain_at_peak_ = 0;
 };
 
 // Hydrostatic compression: the six faces of the cube pushed inwards at the same
@@ -340,7 +348,10 @@ class HydrostaticRun : public PreparedRun {
   double mean_stress() const { return (wall_stress(0) + wall_stress(1) + wall_stress(2)) / 3.0; }
   double volumetric_strain() const { return 1.0 - length(0) * length(1) * length(2) / (edge0_ * edge0_ * edge0_); }
 
-  nlohmann::json run(const RunSettings& settings) override {
+  Simulation& simulation() override { return sim_; }
+
+ protected:
+  LoopControl start(const RunSettings& settings) override {
     if (!settings.quiet) print_packing(packing_);
     sim_.initialise();
     const SpecimenParams& sp = sim_.params.specimen;
@@ -391,13 +402,17 @@ class HydrostaticRun : public PreparedRun {
       unloading_ = phase[0] != 0.0;
       max_stress_ = phase[1], strain_at_max_ = phase[2], permanent_ = phase[3], deviator_at_max_ = phase[4];
     };
-    const LoopResult loop = run_loop(sim_, control, settings);
-    if (permanent_ < 0) permanent_ = volumetric_strain();
-    write_final_csv((std::filesystem::path(settings.out_dir) / "final.csv").string(), sim_);
+    return control;
+  }
+
+  nlohmann::json conclude(const LoopResult& loop, const std::string& out) override {
+    // Not unloaded yet (the strain limit, or a run stopped early): what remains now.
+    const double permanent = permanent_ < 0 ? volumetric_strain() : permanent_;
+    write_final_csv((std::filesystem::path(out) / "final.csv").string(), sim_);
     nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, "hydrostatic");
     j["max_mean_stress_pa"] = max_stress_;
     j["volumetric_strain_at_max"] = strain_at_max_;
-    j["permanent_volumetric_strain"] = permanent_;
+    j["permanent_volumetric_strain"] = permanent;
     j["deviatoric_stress_at_max_pa"] = deviator_at_max_;
     // Tangent bulk moduli along the loading curve (dp/d eps_v over tenths of the
     // stress range): elastic, softest (compaction), last (stiffening).
@@ -413,10 +428,10 @@ class HydrostaticRun : public PreparedRun {
     }
     j["tangent_bulk_modulus_by_tenth_pa"] = moduli;
     j["packing"] = packing_report(packing_, sim_.params.packing);
-    if (!settings.quiet) {
+    if (!settings().quiet) {
       std::fputs(performance_report(sim_, loop).c_str(), stdout);
       std::printf("hydrostatic: max mean stress %.1f MPa at volumetric strain %.3f %%, permanent %.3f %%\n", max_stress_ / 1e6,
-                  100 * strain_at_max_, 100 * permanent_);
+                  100 * strain_at_max_, 100 * permanent);
     }
     return j;
   }

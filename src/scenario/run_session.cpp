@@ -1,0 +1,283 @@
+#include "scenario/run_session.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/core.h>
+#include <stdexcept>
+
+#include "core/error.hpp"
+#include "io/atomic_file.hpp"
+#include "io/vtk.hpp"
+#include "scenario/interrupt.hpp"
+
+namespace demcrete {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The first non-finite value of the state (DEs, then walls, then bodies), in
+// words, or "" when every value is finite. Read at samples only: it changes no
+// bit of a run, and costs one pass over the DEs per series row.
+std::string non_finite_state(const Simulation& sim) {
+  const auto finite = [](const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); };
+  const auto shown = [](const Vec3& v) { return fmt::format("({:g}, {:g}, {:g})", v.x(), v.y(), v.z()); };
+  const ParticleStore& P = sim.particles;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!finite(P.position[i])) return fmt::format("DE {} position {} m", i, shown(P.position[i]));
+    if (!finite(P.velocity[i])) return fmt::format("DE {} velocity {} m/s", i, shown(P.velocity[i]));
+    if (!finite(P.angular_velocity[i]))
+      return fmt::format("DE {} angular velocity {} rad/s", i, shown(P.angular_velocity[i]));
+  }
+  for (std::size_t w = 0; w < sim.walls.size(); ++w)
+    if (!finite(sim.walls[w].point) || !finite(sim.walls[w].force))
+      return fmt::format("wall {} force {} N", w, shown(sim.walls[w].force));
+  for (std::size_t b = 0; b < sim.bodies.size(); ++b) {
+    const RigidBody& body = sim.bodies[b];
+    if (!finite(body.position) || !finite(body.velocity) || !finite(body.angular_velocity))
+      return fmt::format("body {} velocity {} m/s", b, shown(body.velocity));
+  }
+  if (!std::isfinite(sim.kinetic_energy())) return "kinetic energy not finite";
+  return "";
+}
+
+std::string format_duration(double s) {
+  if (!std::isfinite(s)) return "?";
+  if (s < 120) return fmt::format("{:.0f} s", s);
+  if (s < 7200) return fmt::format("{:.1f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+
+// Opens series.csv: new with its header, or, continuing from a checkpoint, cut
+// back to the rows the checkpoint had (a killed run may have written more).
+std::ofstream open_series(const fs::path& file, const LoopControl& control, const RunRecord* restart) {
+  if (restart) {
+    std::error_code ec;
+    const auto size = fs::file_size(file, ec);
+    if (ec || size < static_cast<std::uintmax_t>(restart->series_bytes))
+      throw CheckpointError(file.string(), fmt::format("has fewer bytes than the checkpoint's {} rows ({} bytes); "
+                                                       "it is not this run's series", restart->series_rows,
+                                                       restart->series_bytes));
+    fs::resize_file(file, static_cast<std::uintmax_t>(restart->series_bytes));
+    std::ofstream series(file, std::ios::app);
+    if (!series) throw std::runtime_error("cannot write " + file.string());
+    return series;
+  }
+  std::ofstream series(file);
+  if (!series) throw std::runtime_error("cannot write " + file.string());
+  for (std::size_t c = 0; c < control.columns.size(); ++c) series << (c ? "," : "") << control.columns[c].header;
+  series << "\n";
+  return series;
+}
+
+// Every file whole, then renamed: a run killed at any moment leaves each one valid.
+template <class Write>
+void atomically(const fs::path& file, Write&& write) {
+  write_file_atomically(file.string(), [&](const std::string& temporary) { write(temporary); });
+}
+
+}  // namespace
+
+// The progress shown while a run goes: a line redrawn on a terminal, or off one
+// (a pipe, a batch job) a record every 5 % of the steps or 30 s.
+class RunSession::Progress {
+ public:
+  Progress(const RunSettings& settings, std::int64_t steps, std::int64_t first_step)
+      : settings_(settings), steps_(steps), first_step_(first_step), start_(omp_get_wtime()), last_(start_) {}
+  // A run continued from a checkpoint starts its records at the next multiple of 5 %.
+  void start_at(std::int64_t s) {
+    while (s >= next_percent_step()) percent_ += 5;
+  }
+
+  void after_step(const Simulation& sim, std::int64_t s) {
+    if (!settings_.progress && !settings_.progress_records) return;
+    const double now = omp_get_wtime();
+    const auto rate = [&] { return (sim.step_count - first_step_) / std::max(now - start_, 1e-9); };
+    if (settings_.progress && now - last_ > 0.5) {
+      last_ = now;
+      std::fprintf(stderr, "\r  t = %.4e s  step %lld/%lld  %.3g DE-steps/s  ETA %s   ", sim.time,
+                   static_cast<long long>(s), static_cast<long long>(steps_),
+                   rate() * static_cast<double>(sim.particles.size()), format_duration((steps_ - s) / rate()).c_str());
+      std::fflush(stderr);
+    } else if (settings_.progress_records && (s >= next_percent_step() || now - last_ >= 30.0) && s < steps_) {
+      last_ = now;
+      start_at(s);
+      std::fprintf(stderr, "progress: %.0f %%, step %lld/%lld, t = %.6g s, %s elapsed, ETA %s\n",
+                   100.0 * static_cast<double>(s) / static_cast<double>(steps_), static_cast<long long>(s),
+                   static_cast<long long>(steps_), sim.time, format_duration(now - start_).c_str(),
+                   format_duration((steps_ - s) / rate()).c_str());
+      std::fflush(stderr);
+    }
+  }
+  void finish() const {
+    if (settings_.progress) std::fprintf(stderr, "\r%100s\r", "");
+  }
+
+ private:
+  std::int64_t next_percent_step() const { return (steps_ * (percent_ + 5) + 99) / 100; }
+
+  const RunSettings& settings_;
+  std::int64_t steps_, first_step_;
+  double start_, last_;
+  std::int64_t percent_ = 0;  // the last multiple of 5 % reported
+};
+
+RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings settings)
+    : sim_(sim), control_(std::move(control)), settings_(std::move(settings)) {
+  const fs::path out(settings_.out_dir);
+  const bool vtk = control_.vtk_every > 0;
+  record_.source = settings_.source;
+  const bool restart = !settings_.restart_from.empty();
+  if (restart) {
+    read_checkpoint(settings_.restart_from, sim_, record_);
+    if (control_.restore_state) control_.restore_state(record_.scenario_state);
+    result_.max_abs_balance_error = record_.max_abs_balance_error;
+    result_.final_balance_error = record_.final_balance_error;
+    remove_stale_temporaries(out.string());
+    if (vtk) remove_stale_temporaries((out / "vtk").string());
+  } else {
+    record_.loop_first_step = sim_.step_count;
+  }
+  series_ = open_series(out / "series.csv", control_, restart ? &record_ : nullptr);
+  if (vtk) fs::create_directories(out / "vtk");
+
+  const double start = omp_get_wtime();
+  last_checkpoint_ = start;
+  if (!restart) {
+    sample();
+    if (vtk) snapshot();
+    stop_if_diverged();
+  }
+  first_step_ = sim_.step_count;
+  progress_ = std::make_unique<Progress>(settings_, control_.steps, first_step_);
+  progress_->start_at(sim_.step_count - record_.loop_first_step);
+  done_ = sim_.step_count - record_.loop_first_step >= control_.steps;
+  if (done_) progress_->finish();
+  wall_s_ += omp_get_wtime() - start;
+}
+
+RunSession::~RunSession() = default;
+
+std::int64_t RunSession::steps_left() const {
+  return done_ ? 0 : control_.steps - (sim_.step_count - record_.loop_first_step);
+}
+
+void RunSession::stop_if_diverged() {
+  if (diverged_.empty()) return;
+  done_ = true;
+  if (settings_.progress) std::fprintf(stderr, "\r%100s\r", "");
+  throw DivergedError(fmt::format("step {}, t = {:.6g} s: {}; the files written so far are kept in {}",
+                                  sim_.step_count, sim_.time, diverged_, settings_.out_dir));
+}
+
+void RunSession::sample() {
+  ScopedPhase timer(sim_.timers, Phase::Output);
+  char cell[32];
+  for (std::size_t c = 0; c < control_.columns.size(); ++c) {
+    std::snprintf(cell, sizeof cell, "%.9g", control_.columns[c].value(sim_));
+    series_ << (c ? "," : "") << cell;
+  }
+  series_ << "\n";
+  series_.flush();  // a long run's series can be followed while it runs
+  ++record_.series_rows;
+  const double error = sim_.energy_snapshot().balance_error();
+  result_.max_abs_balance_error = std::max(result_.max_abs_balance_error, std::fabs(error));
+  result_.final_balance_error = error;
+  diverged_ = non_finite_state(sim_);
+}
+
+void RunSession::snapshot() {
+  ScopedPhase timer(sim_.timers, Phase::Output);
+  const std::string stem = fmt::format("{:08d}", sim_.step_count);
+  std::vector<VtkField> extra;
+  if (control_.particle_fields) extra = control_.particle_fields(sim_);
+  const fs::path dir = fs::path(settings_.out_dir) / "vtk";
+  atomically(dir / ("particles_" + stem + ".vtu"), [&](const std::string& f) { write_particles_vtu(f, sim_, extra); });
+  atomically(dir / ("links_" + stem + ".vtu"), [&](const std::string& f) { write_links_vtu(f, sim_); });
+  record_.particle_snapshots.push_back({sim_.time, "particles_" + stem + ".vtu", 0});
+  record_.link_snapshots.push_back({sim_.time, "links_" + stem + ".vtu", 0});
+  atomically(dir / "particles.pvd", [&](const std::string& f) { write_pvd(f, record_.particle_snapshots); });
+  atomically(dir / "links.pvd", [&](const std::string& f) { write_pvd(f, record_.link_snapshots); });
+  // Rigid bodies (the missile): one surface per body, parts of one .pvd.
+  for (std::size_t b = 0; b < sim_.bodies.size(); ++b) {
+    const std::string file = fmt::format("body{}_{}.vtu", b, stem);
+    atomically(dir / file, [&](const std::string& f) { write_body_vtu(f, sim_.bodies[b]); });
+    record_.body_snapshots.push_back({sim_.time, file, static_cast<int>(b)});
+  }
+  if (!sim_.bodies.empty())
+    atomically(dir / "bodies.pvd", [&](const std::string& f) { write_pvd(f, record_.body_snapshots); });
+}
+
+void RunSession::checkpoint() {
+  ScopedPhase timer(sim_.timers, Phase::Output);
+  const fs::path out(settings_.out_dir);
+  series_.flush();
+  record_.series_bytes = static_cast<std::int64_t>(fs::file_size(out / "series.csv"));
+  record_.max_abs_balance_error = result_.max_abs_balance_error;
+  record_.final_balance_error = result_.final_balance_error;
+  record_.scenario_state.clear();
+  if (control_.save_state) control_.save_state(record_.scenario_state);
+  result_.checkpoint = (out / checkpoint_name(record_.checkpoints_written)).string();
+  ++record_.checkpoints_written;
+  write_checkpoint(result_.checkpoint, sim_, record_);
+  last_checkpoint_ = omp_get_wtime();
+}
+
+std::int64_t RunSession::advance(std::int64_t steps) {
+  if (done_ || steps <= 0) return 0;
+  const double start = omp_get_wtime();
+  const bool vtk = control_.vtk_every > 0;
+  const SimulationParams& sp = sim_.params.simulation;
+  const std::int64_t before = sim_.step_count;
+  const std::int64_t first = sim_.step_count - record_.loop_first_step + 1;
+  const std::int64_t end = std::min(control_.steps, first - 1 + steps);
+  for (std::int64_t s = first; s <= end; ++s) {
+    try {
+      sim_.step();
+    } catch (const DivergedError& e) {  // a step that cannot go on (no cell for a NaN position)
+      sample();
+      if (diverged_.empty()) diverged_ = e.what();
+      stop_if_diverged();
+    }
+    const bool last = s == control_.steps;
+    bool stop = false;
+    if (control_.observe) control_.observe(sim_);
+    if (control_.stop) stop = control_.stop(sim_, result_.stop_reason);
+    if (s % control_.series_every == 0 || last || stop) sample();
+    if (vtk && (s % control_.vtk_every == 0 || last || stop)) snapshot();
+    stop_if_diverged();  // before any checkpoint: a checkpoint never holds a diverged state
+    // A checkpoint after a whole step (none after the last: the run is complete).
+    const int signal = interrupt_signal();
+    const bool due = signal != 0 || (sp.checkpoint_every_steps > 0 && s % sp.checkpoint_every_steps == 0) ||
+                     (sp.checkpoint_every_s > 0.0 && omp_get_wtime() - last_checkpoint_ >= sp.checkpoint_every_s);
+    if (due && !last && !stop) checkpoint();
+    if (signal != 0 && !last && !stop) {
+      result_.interrupted_by = signal;
+      result_.stop_reason = fmt::format("interrupted by {} after step {}", signal_name(signal), sim_.step_count);
+      done_ = true;
+      break;
+    }
+    progress_->after_step(sim_, s);
+    if (stop || last) {
+      done_ = true;
+      break;
+    }
+  }
+  if (done_) progress_->finish();
+  wall_s_ += omp_get_wtime() - start;
+  return sim_.step_count - before;
+}
+
+LoopResult RunSession::result() {
+  series_.flush();
+  LoopResult r = result_;
+  r.steps = sim_.step_count - record_.loop_first_step;
+  r.session_steps = sim_.step_count - first_step_;
+  r.wall_s = wall_s_;
+  return r;
+}
+
+}  // namespace demcrete

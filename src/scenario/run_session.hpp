@@ -1,0 +1,59 @@
+// The time loop of a run as an object that is stepped (SPEC 7, 9): built, it
+// opens series.csv and vtk/ and samples t = 0 (or continues from a checkpoint);
+// advance(n) runs up to n more steps with the loop's samples, snapshots and
+// checkpoints; result() reports the loop so far. run_loop (run_loop.hpp) is one
+// session advanced to its end, so a run stepped in parts (the Python module)
+// computes the same bits as one run whole.
+#pragma once
+#include <cstdint>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "io/checkpoint.hpp"
+#include "scenario/run_loop.hpp"
+
+namespace demcrete {
+
+class RunSession {
+ public:
+  // `control` and `settings` are kept (copied); `sim` must outlive the session.
+  RunSession(Simulation& sim, LoopControl control, RunSettings settings);
+  ~RunSession();
+  RunSession(const RunSession&) = delete;
+  RunSession& operator=(const RunSession&) = delete;
+
+  // Runs up to `steps` more steps (fewer when the loop ends: its last step, an
+  // early stop, a signal) and returns how many ran. Throws DivergedError when the
+  // state becomes non-finite; the session is done then.
+  std::int64_t advance(std::int64_t steps);
+  // No step left: the loop's last step ran, it stopped early, diverged or was interrupted.
+  bool done() const { return done_; }
+  // Steps of the loop still to run when nothing stops it early.
+  std::int64_t steps_left() const;
+  const LoopControl& control() const { return control_; }
+  // The loop so far (series.csv flushed): what run_loop returns at its end.
+  LoopResult result();
+
+ private:
+  void sample();
+  void snapshot();
+  void checkpoint();
+  void stop_if_diverged();
+
+  class Progress;
+  Simulation& sim_;
+  LoopControl control_;
+  RunSettings settings_;
+  LoopResult result_;
+  RunRecord record_;
+  std::ofstream series_;
+  std::string diverged_;  // set by a sample that finds a non-finite state
+  std::unique_ptr<Progress> progress_;
+  std::int64_t first_step_ = 0;   // the simulation's step count when this session began
+  double wall_s_ = 0.0;           // wall time spent in the session's own work
+  double last_checkpoint_ = 0.0;  // omp_get_wtime() of the last checkpoint (or the start)
+  bool done_ = false;
+};
+
+}  // namespace demcrete
