@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "analysis/formulae.hpp"
+#include "analysis/formula_json.hpp"
 #include "commands.hpp"
 #include "exit_status.hpp"
 #include "core/error.hpp"
@@ -79,15 +79,6 @@ NoseShape parse_nose(const std::string& text) {
                    "unknown nose shape " + quote_input(text) + "; expected flat, hemispherical or ogive");
 }
 
-const char* nose_name(NoseShape nose) {
-  switch (nose) {
-    case NoseShape::Flat: return "flat";
-    case NoseShape::Hemispherical: return "hemispherical";
-    case NoseShape::Ogive: return "ogive";
-  }
-  return "flat";
-}
-
 nlohmann::ordered_json li_chen(const FormulaOptions& o) {
   reject_if_given(o, "--thickness_m", "Li & Chen is for a target thick enough not to perforate");
   reject_if_given(o, "--reinforcement_pct", "Li & Chen has no reinforcement term");
@@ -106,30 +97,7 @@ nlohmann::ordered_json li_chen(const FormulaOptions& o) {
     }
     in.crh = *v;
   }
-  const LiChenResult r = li_chen_penetration(in);
-
-  nlohmann::ordered_json out;
-  out["formula"] = "li-chen";
-  out["mass_kg"] = in.mass_kg;
-  out["velocity_m_s"] = in.velocity_m_s;
-  out["diameter_m"] = in.diameter_m;
-  out["fc_pa"] = in.fc_pa;
-  out["density_kg_m3"] = in.density_kg_m3;
-  out["nose"] = nose_name(in.nose);
-  out["nose_length_m"] =
-      in.nose_length_m ? *in.nose_length_m : li_chen_nose_length_m(in.nose, in.diameter_m, in.crh);
-  if (in.nose == NoseShape::Ogive) out["crh"] = in.crh;
-  out["x_m"] = r.x_m;
-  out["x_over_d"] = r.x_over_d;
-  out["branch"] = r.branch;
-  out["impact_function_I"] = r.impact_function_I;
-  out["geometry_function_N"] = r.geometry_function_N;
-  out["k"] = r.k;
-  out["S"] = r.S;
-  out["N_star"] = r.N_star;
-  out["seed_eq13_x_m"] = r.seed_eq13_x_m;  // the paper's appendix Eq. 13 as printed, for x/d < 5
-  out["seed_eq13_x_over_d"] = r.seed_eq13_x_over_d;
-  return out;
+  return li_chen_report(in);
 }
 
 nlohmann::ordered_json fullard(const FormulaOptions& o) {
@@ -148,25 +116,7 @@ nlohmann::ordered_json fullard(const FormulaOptions& o) {
   if (auto v = number_if_given(o, "--fc_pa", o.fc_pa)) in.fc_pa = *v;
   if (auto v = number_if_given(o, "--density_kg_m3", o.density_kg_m3)) in.density_kg_m3 = *v;
   const std::optional<double> velocity = number_if_given(o, "--velocity_m_s", o.velocity_m_s);
-  const double ballistic_limit = fullard_ballistic_limit_m_s(in);
-
-  nlohmann::ordered_json out;
-  out["formula"] = "fullard";
-  out["mass_kg"] = in.mass_kg;
-  if (velocity) out["velocity_m_s"] = *velocity;
-  out["diameter_m"] = in.diameter_m;
-  out["thickness_m"] = in.thickness_m;
-  out["reinforcement_pct"] = in.reinforcement_pct;
-  out["fc_pa"] = in.fc_pa;
-  out["density_kg_m3"] = in.density_kg_m3;
-  out["nose"] = "flat";
-  out["ballistic_limit_m_s"] = ballistic_limit;
-  if (velocity) {
-    // With a velocity: how it compares, and the mass whose limit it is.
-    out["mass_at_ballistic_limit_kg"] = fullard_mass_at_ballistic_limit_kg(in, *velocity);
-    out["velocity_over_ballistic_limit"] = *velocity / ballistic_limit;
-  }
-  return out;
+  return fullard_report(in, velocity);
 }
 
 int run_formula(const FormulaOptions& o) {
@@ -190,13 +140,6 @@ int run_formula(const FormulaOptions& o) {
       throw InputError("formula", -1,
                        "unknown formula " + quote_input(o.formula) + "; expected li-chen or fullard");
     }
-    // Inputs within their bounds can still give an overflow (a huge mass on a
-    // tiny diameter): refused, never printed as null.
-    for (const auto& [key, value] : out.items())
-      if (value.is_number() && !std::isfinite(value.get<double>()))
-        throw InputError("formula", -1,
-                         o.formula + " gives a non-finite " + key +
-                             " for these inputs; expected inputs of a real missile and target");
     std::cout << out.dump(2) << '\n';
     return 0;
   });

@@ -31,7 +31,7 @@
 #include "io/input_bounds.hpp"
 #include "io/history_csv.hpp"
 #include "io/scenario.hpp"
-#include "laws/link_driver.hpp"
+#include "laws/law_history.hpp"
 #include "laws/link_state.hpp"
 
 namespace demcrete::app {
@@ -42,65 +42,18 @@ struct LawOptions {
   std::vector<std::string> sets;
 };
 
-struct DriverSetup {
-  ConcreteParams concrete;
-  SteelParams steel;
-  LinkDriverParams link;
-  bool steel_link = false;  // link.material = "steel": SPEC 3.6 instead of 3.1-3.3
-};
-
-// ---- --set ---------------------------------------------------------------
-// --set goes through the scenario loader's schema (same keys, types and ranges
-// as a scenario file); link.material picks the law and is the driver's own key.
-void apply_set(DriverSetup& setup, const std::string& assignment) {
-  const auto equals = assignment.find('=');
-  std::string key = equals == std::string::npos ? assignment : assignment.substr(0, equals);
-  while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
-  while (!key.empty() && std::isspace(static_cast<unsigned char>(key.front()))) key.erase(key.begin());
-  if (key == "link.material" && equals != std::string::npos) {
-    std::string value = assignment.substr(equals + 1);
-    value.erase(0, value.find_first_not_of(" \t\""));
-    value.erase(value.find_last_not_of(" \t\"") + 1);
-    if (value == "concrete" || value == "steel") {
-      setup.steel_link = value == "steel";
-      return;
-    }
-    throw InputError("--set", 0, key + " = " + quote_input(value) + " is not a material; expected \"concrete\" or \"steel\"");
-  }
-  if (key.rfind("concrete.", 0) != 0 && key.rfind("steel.", 0) != 0 && key.rfind("link.", 0) != 0)
-    throw InputError("--set", 0, "unknown key " + quote_input(key) + "; the law driver accepts concrete.*, steel.* (SPEC 3.8), "
-                                 "link.r1_m, link.r2_m, link.d_init_m and link.material");
-  Params params;
-  params.concrete = setup.concrete;
-  params.steel = setup.steel;
-  params.link = setup.link;
-  demcrete::apply_set(params, assignment);
-  setup.concrete = params.concrete;
-  setup.steel = params.steel;
-  setup.link = params.link;
-}
-
 // ---- the driver ----------------------------------------------------------
 
 double clean(double x) { return x + 0.0; }  // prints -0 as 0
 
 // The whole table, or an InputError naming the row whose forces are not finite
 // (nothing is printed then).
-std::string play_history(const DriverSetup& setup, const std::vector<HistoryRow>& rows, const std::string& file) {
-  LinkDriver driver(setup.concrete, setup.steel, setup.link.r1_m, setup.link.r2_m, setup.link.d_init_m,
-                    setup.steel_link);
+std::string play_history(const LawHistorySetup& setup, const std::vector<HistoryRow>& rows, const std::string& file) {
   std::string table = "u_m,F_n,F_s,M,state\n";
-  for (const HistoryRow& row : rows) {
-    const LinkDriver::Row out = driver.step_opening(row.opening, row.tangential, row.rotation);
-    const double values[4] = {row.opening, out.normal_force, out.shear, out.moment};
-    for (double v : values)
-      if (!std::isfinite(v))
-        throw InputError(file, row.line,
-                         "this row gives a non-finite force or moment; expected a history within the "
-                         "law's reach (smaller displacements, or stiffnesses within their bounds)");
+  for (const LawHistoryRow& row : play_law_history(setup, rows, file)) {
     char text[160];
-    std::snprintf(text, sizeof text, "%.17g,%.17g,%.17g,%.17g,%s\n", clean(values[0]), clean(values[1]),
-                  clean(values[2]), clean(values[3]), link_state_name(out.state));
+    std::snprintf(text, sizeof text, "%.17g,%.17g,%.17g,%.17g,%s\n", clean(row.opening), clean(row.normal_force),
+                  clean(row.shear), clean(row.moment), link_state_name(row.state));
     table += text;
   }
   return table;
@@ -108,8 +61,8 @@ std::string play_history(const DriverSetup& setup, const std::vector<HistoryRow>
 
 int run_law(const LawOptions& options) {
   return with_exit_status([&]() -> int {
-    DriverSetup setup;
-    for (const std::string& assignment : options.sets) apply_set(setup, assignment);
+    LawHistorySetup setup;
+    for (const std::string& assignment : options.sets) setup.apply(assignment);
     const auto rows = read_history_csv(options.history_file);  // all input checked before any output
     std::fputs(play_history(setup, rows, options.history_file).c_str(), stdout);
     std::fflush(stdout);
