@@ -53,8 +53,15 @@ class InputError : public std::runtime_error {
   // characters): what() is a C string, a NUL would cut it.
   InputError(std::string file, long line, const std::string& message)
       : std::runtime_error(printable(message, 1000)), file_(std::move(file)), line_(line) {}
+  // The same, naming the scenario key at fault (the Python module reports it).
+  InputError(std::string file, long line, const std::string& message, std::string key)
+      : InputError(std::move(file), line, message) {
+    key_ = std::move(key);
+  }
   const std::string& file() const { return file_; }
   long line() const { return line_; }
+  // The dotted scenario key at fault, or "" when the error is not about one key.
+  const std::string& key() const { return key_; }
   // The one line main prints. A "file" starting with "--" is a command-line
   // option (--set, --mass_kg) and a negative line means none: "error: --set: ...".
   // Control bytes are escaped and the file cut (each part of a message that
@@ -75,6 +82,7 @@ class InputError : public std::runtime_error {
  private:
   std::string file_;
   long line_;
+  std::string key_;
 };
 
 // The state of a run became non-finite (NaN or inf): the run stops at the sample

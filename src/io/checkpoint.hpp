@@ -24,6 +24,7 @@ class CheckpointError : public std::runtime_error {
   CheckpointError(std::string file, const std::string& message)
       : std::runtime_error(message), file_(std::move(file)) {}
   std::string formatted() const { return "error: " + file_ + ": " + what(); }
+  const std::string& file() const { return file_; }
 
  private:
   std::string file_;

@@ -121,7 +121,7 @@ void store_node(const Rule<Target>& rule, Target& target, const toml::node& node
   try {
     rule.store(target, read_value(rule, node));
   } catch (const BadValue& bad) {
-    throw InputError(file, bad.line >= 0 ? bad.line : line_of(node), shown_key + ": " + bad.message);
+    throw InputError(file, bad.line >= 0 ? bad.line : line_of(node), shown_key + ": " + bad.message, shown_key);
   }
 }
 
@@ -151,7 +151,7 @@ void store_text(const Rule<Target>& rule, Target& target, const std::string& tex
       rule.store(target, read_value(rule, *node));
     }
   } catch (const BadValue& bad) {
-    throw InputError(kSetFile, 0, shown_key + ": " + bad.message);
+    throw InputError(kSetFile, 0, shown_key + ": " + bad.message, shown_key);
   }
 }
 
@@ -194,7 +194,8 @@ void read_walls(Loading& state, const toml::node& node, long key_line) {
       if (!rule)
         throw InputError(state.file, static_cast<long>(key.source().begin.line),
                          "unknown key " + quote_input(wall_key(index, name)) + "; known keys in [[walls]]: " +
-                             known_wall_keys());
+                             known_wall_keys(),
+                         wall_key(index, name));
       store_node(*rule, wall, value, wall_key(index, name), state.file);
     }
     state.params.walls.push_back(wall);
@@ -227,7 +228,7 @@ void read_document(Loading& state, const toml::table& root) {
       const Rule<Params>* rule = find_rule(param_rules(), dotted);
       if (!rule)
         throw InputError(state.file, static_cast<long>(key.source().begin.line),
-                         unknown_key_message(dotted));
+                         unknown_key_message(dotted), dotted);
       store_node(*rule, state.params, value, dotted, state.file);
       state.given[dotted] = Origin{state.file, line_of(value)};
     }
@@ -280,7 +281,7 @@ std::string apply_assignment(Params& p, const std::string& assignment) {
     const Rule<WallParams>* rule = find_rule(wall_rules(), name);
     if (!rule)
       throw InputError(kSetFile, 0,
-                       "unknown key " + quote_input(key) + "; known keys in [[walls]]: " + known_wall_keys());
+                       "unknown key " + quote_input(key) + "; known keys in [[walls]]: " + known_wall_keys(), key);
     WallParams wall = index < p.walls.size() ? p.walls[index] : WallParams{};
     store_text(*rule, wall, text, key);
     if (index < p.walls.size()) {
@@ -292,7 +293,7 @@ std::string apply_assignment(Params& p, const std::string& assignment) {
   }
 
   const Rule<Params>* rule = find_rule(param_rules(), key);
-  if (!rule) throw InputError(kSetFile, 0, unknown_key_message(key));
+  if (!rule) throw InputError(kSetFile, 0, unknown_key_message(key), key);
   store_text(*rule, p, text, key);
   // One of steps and duration_s says how long to run: the override replaces the other.
   if (key == kSteps) p.simulation.duration_s = 0.0;
@@ -485,15 +486,19 @@ void apply_set(Params& p, const std::string& assignment) { apply_assignment(p, a
 
 InputError Scenario::error_at(const std::vector<std::string>& keys, const std::string& message) const {
   KeyOrigin best{file, 0};
+  std::string best_key;
   bool found = false;
   for (const auto& key : keys) {
     const auto it = origins.find(key);
     if (it == origins.end()) continue;
-    if (it->second.file == kSetFile) return InputError(kSetFile, 0, message);
-    if (!found || it->second.line > best.line) best = it->second;
+    if (it->second.file == kSetFile) return InputError(kSetFile, 0, message, key);
+    if (!found || it->second.line > best.line) {
+      best = it->second;
+      best_key = key;
+    }
     found = true;
   }
-  return InputError(best.file, best.line, message);
+  return InputError(best.file, best.line, message, found ? best_key : keys.empty() ? "" : keys.front());
 }
 
 std::vector<std::pair<std::string, std::string>> parameter_values(const Params& p) {
