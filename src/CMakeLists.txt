@@ -2,6 +2,13 @@
 file(GLOB_RECURSE DEMCRETE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(demcrete_lib STATIC ${DEMCRETE_SOURCES})
 target_include_directories(demcrete_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+if(DEMCRETE_PYTHON)
+  # Linked into the Python module, a shared object. Without semantic
+  # interposition the compiler inlines as it does for the program (Debian's
+  # compiler makes position-independent executables already): the same code.
+  set_target_properties(demcrete_lib PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(demcrete_lib PRIVATE -fno-semantic-interposition)
+endif()
 target_link_libraries(demcrete_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fmt::fmt
                       nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 # Checkpoints (io/checkpoint.cpp): Debian's libhdf5-dev, the C API.

@@ -16,6 +16,8 @@ packages=(
   libhdf5-dev                 # checkpoints (HDF5)
   python3-h5py                # tests read the checkpoints with a real HDF5 reader
   clang libclang-rt-dev       # the libFuzzer harnesses of the readers (tools/fuzz.sh)
+  pybind11-dev python3-pybind11 python3-dev  # the Python module demcrete (python/, docs/python.md)
+  python3-pytest              # its tests (python/tests/)
 )
 missing=()
 for p in "${packages[@]}"; do
