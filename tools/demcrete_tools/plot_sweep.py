@@ -109,6 +109,18 @@ def draw_empirical(ax, rows, x_key, scale):
         lo, hi = ax.get_xlim()
         span = (limit, max(hi, xs[-1])) if above else (min(lo, xs[0]), limit)
         ax.axvspan(*span, color="0.85", zorder=0, label="perforated by Fullard")
+        ax.set_xlim(lo, hi)
+
+
+def still_moving_in(row):
+    """The run reached its end (no stop rule fired) with the missile still moving into
+    the slab faster than the rest threshold (1 % of V0): its maximum penetration is a
+    lower bound."""
+    s = row["summary"]
+    v0 = s.get("missile", {}).get("velocity_m_s")
+    v = s.get("missile_final_velocity_m_s")
+    return (s.get("completed") and not s.get("perforated") and not s.get("stop_reason")
+            and v0 is not None and v is not None and v > 0.01 * v0)
 
 
 def draw_points(ax, members, x_key, column, scale, label, style="-"):
@@ -121,6 +133,10 @@ def draw_points(ax, members, x_key, column, scale, label, style="-"):
     ringed = [(x, y) for x, y, p in pts if p]
     if ringed:
         ax.plot(*zip(*ringed), "o", markersize=11, markerfacecolor="none", color=line.get_color())
+    moving = [(number(r[x_key]), number(r.get(column)) * scale) for r in members
+              if column == "max_penetration_m" and still_moving_in(r) and number(r.get(column)) is not None]
+    if moving:
+        ax.plot(*zip(*moving), "v", markersize=12, markerfacecolor="none", color=line.get_color())
 
 
 def plot_sweep(folder, quiet=False):
@@ -142,8 +158,13 @@ def plot_sweep(folder, quiet=False):
         ax.set_xlabel(sweep.x_key)
         ax.set_ylabel(label)
         title = os.path.basename(os.path.abspath(folder))
+        notes = []
         if any(r.get("perforated") == "true" for r in sweep.rows):
-            title += " (ringed: perforated)"
+            notes.append("ringed: perforated")
+        if column == "max_penetration_m" and any(still_moving_in(r) for r in sweep.rows):
+            notes.append("open triangle: still moving in at the run's end")
+        if notes:
+            title += " (" + "; ".join(notes) + ")"
         ax.set_title(title)
         if len(ax.get_legend_handles_labels()[0]) > 1:
             ax.legend(fontsize=8)
@@ -176,7 +197,7 @@ def compare_sweeps(out, labelled, column="max_penetration_m", title=None):
         draw_empirical(ax, sweeps[0][0].rows, x_key, scale)
     ax.set_xlabel(x_key)
     ax.set_ylabel(label)
-    ax.set_title(title or "ringed: perforated")
+    ax.set_title(title or "ringed: perforated; open triangle: still moving in at the run's end", fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
