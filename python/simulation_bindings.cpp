@@ -53,16 +53,35 @@ std::string temporary_folder() {
 
 class SimulationHandle {
  public:
-  SimulationHandle(const ScenarioHandle& scenario, std::optional<int> threads, std::optional<std::string> out) {
+  SimulationHandle(const ScenarioHandle& scenario, std::optional<int> threads, std::optional<std::string> out)
+      : SimulationHandle(scenario, threads, out, "") {}
+
+  // The run a checkpoint (a file, or the newest in a run folder) was written by,
+  // continued in its own folder from the checkpoint's state: the same bits as a
+  // run never stopped (`demcrete run --restart`).
+  static std::unique_ptr<SimulationHandle> from_checkpoint(const std::string& path, std::optional<int> threads) {
+    const std::string checkpoint = latest_checkpoint(path);
+    const ScenarioSource source = inspect_checkpoint(checkpoint).source;
+    ScenarioHandle scenario{
+        load_scenario_source(source.text, source.file, source.directory, source.default_name, source.sets), source};
+    const fs::path parent = fs::path(checkpoint).parent_path();
+    return std::unique_ptr<SimulationHandle>(
+        new SimulationHandle(scenario, threads, (parent.empty() ? fs::path(".") : parent).string(), checkpoint));
+  }
+
+  SimulationHandle(const ScenarioHandle& scenario, std::optional<int> threads, std::optional<std::string> out,
+                   const std::string& restart_from) {
     if (threads && *threads < 1) throw py::value_error("threads: expected a count >= 1, got " + std::to_string(*threads));
     threads_ = threads ? *threads : scenario.scenario.params.simulation.threads;
     owns_out_ = !out;
-    out_ = out ? claim_folder(*out) : temporary_folder();
+    // A restart continues in the checkpoint's folder, which holds its run.
+    out_ = !restart_from.empty() ? fs::absolute(*out).string() : out ? claim_folder(*out) : temporary_folder();
     try {
       RunSettings settings;
       settings.out_dir = out_;
       settings.quiet = true;
       settings.source = scenario.source;
+      settings.restart_from = restart_from;
       py::gil_scoped_release release;
       use_threads();
       run_ = prepare_run(scenario.scenario);  // packs (or takes the cached packing) as the CLI does
@@ -126,6 +145,12 @@ class SimulationHandle {
       if (target != out_) fs::copy(out_, target, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
     }
     return py::module_::import("json").attr("loads")(text);
+  }
+
+  std::string save_checkpoint() {
+    Busy busy(*this);
+    py::gil_scoped_release release;
+    return run_->checkpoint();
   }
 
   Simulation& simulation() { return run_->simulation(); }
@@ -287,6 +312,13 @@ void bind_simulation(py::module_& m) {
            "The energy ledger now, named as series.csv's columns (J).")
       .def("summary", [](SimulationHandle& h) { return h.write(std::nullopt); },
            "summary.json's content for the current state (the end-of-run files in sim.out refreshed).")
+      .def("save_checkpoint", &SimulationHandle::save_checkpoint,
+           "Writes a checkpoint of the state now in sim.out (checkpoint-0.h5 / -1.h5, alternately) and returns its "
+           "path; Simulation.load_checkpoint or `demcrete run --restart` continue from it to the same bits. A run "
+           "without out= keeps its folder only while the object lives.")
+      .def_static("load_checkpoint", &SimulationHandle::from_checkpoint, py::arg("path"), py::arg("threads") = py::none(),
+                  "The run a checkpoint (a file, or the newest in a run folder) was written by, continued in that "
+                  "folder from the checkpoint's state.")
       .def("write", [](SimulationHandle& h, std::optional<std::string> dir) { return h.write(dir); },
            py::arg("out_dir") = py::none(),
            "The CLI's outputs for the current state into out_dir (new or empty; default sim.out); returns the summary.");

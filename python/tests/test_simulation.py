@@ -88,3 +88,23 @@ def test_bad_call_orders_do_not_crash(block, tmp_path):
         demcrete.Simulation(block, threads=0)
     stop = demcrete.Simulation(block)
     assert stop.run(every=20, callback=lambda s: s.step_count >= 40) == 40
+
+
+def test_a_checkpoint_continues_to_the_same_bits(block, tmp_path):
+    import shutil
+    whole = demcrete.Simulation(block, threads=1, out=str(tmp_path / "whole"))
+    assert whole.step(233) == 233
+    path = whole.save_checkpoint()
+    assert path.startswith(whole.out) and path.endswith(".h5")
+    shutil.copytree(whole.out, tmp_path / "kept")  # the folder as it was at the checkpoint
+    whole.run()
+    whole.write()
+    # Continued from the copy, on another thread count: the same rows and final state.
+    again = demcrete.Simulation.load_checkpoint(str(tmp_path / "kept"), threads=2)
+    assert again.step_count == 233 and again.steps_left == STEPS - 233
+    again.run()
+    again.write()
+    for name in ["final.csv", "series.csv"]:
+        assert (tmp_path / "kept" / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
+    with pytest.raises(demcrete.InputError):
+        demcrete.Simulation.load_checkpoint(str(tmp_path / "no-such-folder"))

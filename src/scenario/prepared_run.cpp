@@ -30,6 +30,11 @@ std::int64_t PreparedRun::advance(std::int64_t steps) {
 
 bool PreparedRun::done() const { return session_ && session_->done(); }
 
+std::string PreparedRun::checkpoint() {
+  if (!session_) throw std::logic_error("the run has not begun");
+  return session_->checkpoint_now();
+}
+
 nlohmann::json PreparedRun::finish(const std::string& out_dir) {
   if (!session_) throw std::logic_error("the run has not begun");
   return conclude(session_->result(), out_dir);

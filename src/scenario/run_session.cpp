@@ -226,6 +226,11 @@ void RunSession::checkpoint() {
   last_checkpoint_ = omp_get_wtime();
 }
 
+std::string RunSession::checkpoint_now() {
+  checkpoint();
+  return result_.checkpoint;
+}
+
 std::int64_t RunSession::advance(std::int64_t steps) {
   if (done_ || steps <= 0) return 0;
   const double start = omp_get_wtime();

@@ -34,6 +34,10 @@ class RunSession {
   const LoopControl& control() const { return control_; }
   // The loop so far (series.csv flushed): what run_loop returns at its end.
   LoopResult result();
+  // Writes a checkpoint of the state after the last step, as the loop writes them
+  // (the next of checkpoint-0.h5 / -1.h5 in the run's folder), and returns its path:
+  // `demcrete run --restart` continues from it to the same bits.
+  std::string checkpoint_now();
 
  private:
   void sample();

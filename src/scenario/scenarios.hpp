@@ -35,6 +35,8 @@ class PreparedRun {
   // The loop has ended (its last step, an early stop, a signal): advance does nothing.
   bool done() const;
   const RunSession& session() const { return *session_; }
+  // A checkpoint of the state now (RunSession::checkpoint_now); returns its path.
+  std::string checkpoint();
   // The end-of-run outputs for the current state (final.csv and the type's own
   // files) into `out_dir`, and summary.json's content. May be called again after
   // more steps: it changes nothing the loop goes on with.
