@@ -5,8 +5,9 @@
 //   3  the run diverged (a non-finite state): "error: diverged at step N, ..."
 //   128 + N  stopped by signal N (the command itself returns it)
 #pragma once
-#include <cstdio>
 #include <exception>
+#include <iostream>
+#include <string>
 
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
@@ -15,25 +16,27 @@ namespace demcrete::app {
 
 enum ExitStatus : int { kExitOk = 0, kExitFailure = 1, kExitBadInput = 2, kExitDiverged = 3 };
 
-// Runs a command's body and maps what it throws to its line on stderr and its status.
+// Runs a command's body and maps what it throws to its line on stderr (std::cerr,
+// which the fuzz harnesses capture) and its status.
 template <class Body>
 int with_exit_status(Body&& body) noexcept {
+  const auto line = [](const std::string& text) { std::cerr << text << '\n' << std::flush; };
   try {
     return body();
   } catch (const CheckpointError& e) {
-    std::fprintf(stderr, "%s\n", e.formatted().c_str());
+    line(e.formatted());
     return kExitBadInput;
   } catch (const InputError& e) {
-    std::fprintf(stderr, "%s\n", e.formatted().c_str());
+    line(e.formatted());
     return kExitBadInput;
   } catch (const DivergedError& e) {
-    std::fprintf(stderr, "%s\n", e.formatted().c_str());
+    line(e.formatted());
     return kExitDiverged;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: internal: %s\n", printable(e.what(), 1000).c_str());
+    line("error: internal: " + printable(e.what(), 1000));
     return kExitFailure;
   } catch (...) {
-    std::fprintf(stderr, "error: internal: unknown failure\n");
+    line("error: internal: unknown failure");
     return kExitFailure;
   }
 }

@@ -11,7 +11,7 @@ set(DEMCRETE_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitiz
 # Only the sources the readers need, instrumented for coverage.
 add_library(demcrete_inputs STATIC
   ${src}/io/scenario.cpp ${src}/io/scenario_schema.cpp ${src}/io/particles_csv.cpp ${src}/io/history_csv.cpp ${src}/io/input_file.cpp
-  ${src}/analysis/formulae.cpp ${src}/core/particles.cpp)
+  ${src}/analysis/formulae.cpp ${src}/analysis/formula_json.cpp ${src}/core/particles.cpp)
 target_include_directories(demcrete_inputs PUBLIC ${src})
 target_compile_options(demcrete_inputs PUBLIC ${DEMCRETE_FUZZ_FLAGS})
 target_link_libraries(demcrete_inputs PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
