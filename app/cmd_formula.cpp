@@ -71,14 +71,6 @@ void reject_if_given(const FormulaOptions& o, const std::string& option, const s
   if (o.has(option)) throw InputError(option, 0, "not used by " + o.formula + ": " + why);
 }
 
-NoseShape parse_nose(const std::string& text) {
-  if (text == "flat") return NoseShape::Flat;
-  if (text == "hemispherical") return NoseShape::Hemispherical;
-  if (text == "ogive") return NoseShape::Ogive;
-  throw InputError("--nose", 0,
-                   "unknown nose shape " + quote_input(text) + "; expected flat, hemispherical or ogive");
-}
-
 nlohmann::ordered_json li_chen(const FormulaOptions& o) {
   reject_if_given(o, "--thickness_m", "Li & Chen is for a target thick enough not to perforate");
   reject_if_given(o, "--reinforcement_pct", "Li & Chen has no reinforcement term");
@@ -89,7 +81,7 @@ nlohmann::ordered_json li_chen(const FormulaOptions& o) {
   in.diameter_m = required_number(o, "--diameter_m", o.diameter_m, "the missile diameter in m");
   if (auto v = number_if_given(o, "--fc_pa", o.fc_pa)) in.fc_pa = *v;
   if (auto v = number_if_given(o, "--density_kg_m3", o.density_kg_m3)) in.density_kg_m3 = *v;
-  if (o.has("--nose")) in.nose = parse_nose(o.nose);
+  if (o.has("--nose")) in.nose = parse_nose_shape(o.nose);
   in.nose_length_m = number_if_given(o, "--nose_length_m", o.nose_length_m);
   if (auto v = number_if_given(o, "--crh", o.crh)) {
     if (in.nose != NoseShape::Ogive) {
@@ -101,7 +93,7 @@ nlohmann::ordered_json li_chen(const FormulaOptions& o) {
 }
 
 nlohmann::ordered_json fullard(const FormulaOptions& o) {
-  if (o.has("--nose") && parse_nose(o.nose) != NoseShape::Flat) {
+  if (o.has("--nose") && parse_nose_shape(o.nose) != NoseShape::Flat) {
     throw InputError("--nose", 0, "Fullard is a formula for flat-nosed missiles; expected flat");
   }
   reject_if_given(o, "--nose_length_m", "Fullard has no nose-shape term");

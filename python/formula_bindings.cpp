@@ -34,14 +34,6 @@ py::dict to_dict(const nlohmann::ordered_json& report) {
   return out;
 }
 
-// As `demcrete formula --nose`.
-NoseShape nose_shape(const std::string& text) {
-  if (text == "flat") return NoseShape::Flat;
-  if (text == "hemispherical") return NoseShape::Hemispherical;
-  if (text == "ogive") return NoseShape::Ogive;
-  throw InputError("--nose", 0, "unknown nose shape " + quote_input(text) + "; expected flat, hemispherical or ogive");
-}
-
 py::dict li_chen(double mass_kg, double velocity_m_s, double diameter_m, double fc_pa, double density_kg_m3,
                  const std::string& nose, std::optional<double> nose_length_m, std::optional<double> crh) {
   LiChenInput in;
@@ -50,7 +42,7 @@ py::dict li_chen(double mass_kg, double velocity_m_s, double diameter_m, double 
   in.diameter_m = diameter_m;
   in.fc_pa = fc_pa;
   in.density_kg_m3 = density_kg_m3;
-  in.nose = nose_shape(nose);
+  in.nose = parse_nose_shape(nose);
   in.nose_length_m = nose_length_m;
   if (crh) {
     if (in.nose != NoseShape::Ogive)

@@ -32,6 +32,13 @@ const char* nose_shape_name(NoseShape nose) {
   return "flat";
 }
 
+NoseShape parse_nose_shape(const std::string& text) {
+  if (text == "flat") return NoseShape::Flat;
+  if (text == "hemispherical") return NoseShape::Hemispherical;
+  if (text == "ogive") return NoseShape::Ogive;
+  throw InputError("--nose", 0, "unknown nose shape " + quote_input(text) + "; expected flat, hemispherical or ogive");
+}
+
 nlohmann::ordered_json li_chen_report(const LiChenInput& in) {
   const LiChenResult r = li_chen_penetration(in);
   nlohmann::ordered_json out;

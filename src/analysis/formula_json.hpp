@@ -3,13 +3,16 @@
 #pragma once
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 
 #include "analysis/formulae.hpp"
 
 namespace demcrete {
 
-// "flat", "hemispherical", "ogive".
+// "flat", "hemispherical", "ogive", and back (`demcrete formula --nose`, the Python
+// module's nose=): an unknown name throws InputError for "--nose".
 const char* nose_shape_name(NoseShape nose);
+NoseShape parse_nose_shape(const std::string& text);
 
 // Li & Chen's penetration for `input`. Throws InputError on invalid input or a
 // non-finite result.
