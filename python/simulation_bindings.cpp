@@ -147,10 +147,27 @@ class SimulationHandle {
     return py::module_::import("json").attr("loads")(text);
   }
 
-  std::string save_checkpoint() {
+  // A checkpoint of the state now, written in the run's folder; with `dir`, the
+  // whole run folder (series.csv, which a restart cuts back to the checkpoint's
+  // rows, with it) then copied into `dir`, and the copy's checkpoint returned.
+  std::string save_checkpoint(const std::optional<std::string>& dir) {
     Busy busy(*this);
+    const std::string target = dir ? claim_folder(*dir) : out_;
     py::gil_scoped_release release;
-    return run_->checkpoint();
+    const std::string written = run_->checkpoint();
+    if (target == out_) return written;
+    fs::copy(out_, target, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    return (fs::path(target) / fs::path(written).filename()).string();
+  }
+
+  // The last row written to series.csv, by its headers (the scenario's own
+  // columns with the energies: axial_stress_pa, hardening_fraction, ...).
+  py::dict series() const {
+    py::dict out;
+    const RunSession& session = run_->session();
+    const std::vector<double>& row = session.last_series_row();
+    for (std::size_t c = 0; c < row.size(); ++c) out[py::str(session.control().columns[c].header)] = row[c];
+    return out;
   }
 
   Simulation& simulation() { return run_->simulation(); }
@@ -310,12 +327,16 @@ void bind_simulation(py::module_& m) {
              return out;
            },
            "The energy ledger now, named as series.csv's columns (J).")
+      .def("series", &SimulationHandle::series,
+           "The last row written to series.csv (every simulation.series_every steps), by its headers, unrounded: "
+           "the scenario's own columns (axial_strain, axial_stress_pa, ...) with the ledger's; {} before the first.")
       .def("summary", [](SimulationHandle& h) { return h.write(std::nullopt); },
            "summary.json's content for the current state (the end-of-run files in sim.out refreshed).")
-      .def("save_checkpoint", &SimulationHandle::save_checkpoint,
+      .def("save_checkpoint", &SimulationHandle::save_checkpoint, py::arg("path") = py::none(),
            "Writes a checkpoint of the state now in sim.out (checkpoint-0.h5 / -1.h5, alternately) and returns its "
-           "path; Simulation.load_checkpoint or `demcrete run --restart` continue from it to the same bits. A run "
-           "without out= keeps its folder only while the object lives.")
+           "path; with path (a new or empty folder), then copies the run folder there and returns the copy's "
+           "checkpoint. Simulation.load_checkpoint or `demcrete run --restart` continue from it to the same bits. "
+           "A run without out= keeps its own folder only while the object lives.")
       .def_static("load_checkpoint", &SimulationHandle::from_checkpoint, py::arg("path"), py::arg("threads") = py::none(),
                   "The run a checkpoint (a file, or the newest in a run folder) was written by, continued in that "
                   "folder from the checkpoint's state.")

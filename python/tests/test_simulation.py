@@ -1,4 +1,6 @@
 """demcrete.Simulation: the CLI's bits, NumPy views of the engine's arrays, and no crash from any call order."""
+import os
+
 import numpy as np
 import pytest
 
@@ -61,6 +63,11 @@ def test_energies_and_summary(block):
     assert e["kinetic_energy_j"] > 0
     header = open(sim.out + "/series.csv").readline().strip().split(",")
     assert set(e) <= set(header)
+    # series(): the last row series.csv has, unrounded, by the same headers.
+    row = sim.series()
+    assert list(row) == header
+    last = open(sim.out + "/series.csv").read().splitlines()[-1].split(",")
+    assert [float(v) for v in last] == [float(f"{v:.9g}") for v in row.values()]
     s = sim.summary()
     assert s["steps"] == 50 and s["simulated_time_s"] == sim.t_s
     assert sim.step(10) == 10  # a summary does not end the run
@@ -97,6 +104,11 @@ def test_a_checkpoint_continues_to_the_same_bits(block, tmp_path):
     path = whole.save_checkpoint()
     assert path.startswith(whole.out) and path.endswith(".h5")
     shutil.copytree(whole.out, tmp_path / "kept")  # the folder as it was at the checkpoint
+    assert whole.step(17) == 17
+    saved = whole.save_checkpoint(str(tmp_path / "saved"))  # the same, copied by the module
+    assert saved.startswith(str(tmp_path / "saved")) and os.path.isfile(saved)
+    with pytest.raises(demcrete.InputError):
+        whole.save_checkpoint(str(tmp_path / "saved"))  # not empty now: nothing overwritten
     whole.run()
     whole.write()
     # Continued from the copy, on another thread count: the same rows and final state.
@@ -106,5 +118,11 @@ def test_a_checkpoint_continues_to_the_same_bits(block, tmp_path):
     again.write()
     for name in ["final.csv", "series.csv"]:
         assert (tmp_path / "kept" / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
+    later = demcrete.Simulation.load_checkpoint(saved, threads=1)
+    assert later.step_count == 250
+    later.run()
+    later.write()
+    for name in ["final.csv", "series.csv"]:
+        assert (tmp_path / "saved" / name).read_bytes() == (tmp_path / "whole" / name).read_bytes(), name
     with pytest.raises(demcrete.InputError):
         demcrete.Simulation.load_checkpoint(str(tmp_path / "no-such-folder"))

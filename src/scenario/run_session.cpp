@@ -176,8 +176,10 @@ void RunSession::stop_if_diverged() {
 void RunSession::sample() {
   ScopedPhase timer(sim_.timers, Phase::Output);
   char cell[32];
+  last_row_.resize(control_.columns.size());
   for (std::size_t c = 0; c < control_.columns.size(); ++c) {
-    std::snprintf(cell, sizeof cell, "%.9g", control_.columns[c].value(sim_));
+    last_row_[c] = control_.columns[c].value(sim_);
+    std::snprintf(cell, sizeof cell, "%.9g", last_row_[c]);
     series_ << (c ? "," : "") << cell;
   }
   series_ << "\n";

@@ -32,6 +32,9 @@ class RunSession {
   // Steps of the loop still to run when nothing stops it early.
   std::int64_t steps_left() const;
   const LoopControl& control() const { return control_; }
+  // The values of the last row this session wrote to series.csv (the columns of
+  // control().columns, unrounded); empty before its first row.
+  const std::vector<double>& last_series_row() const { return last_row_; }
   // The loop so far (series.csv flushed): what run_loop returns at its end.
   LoopResult result();
   // Writes a checkpoint of the state after the last step, as the loop writes them
@@ -53,6 +56,7 @@ class RunSession {
   RunRecord record_;
   std::ofstream series_;
   std::string diverged_;  // set by a sample that finds a non-finite state
+  std::vector<double> last_row_;
   std::unique_ptr<Progress> progress_;
   std::int64_t first_step_ = 0;   // the simulation's step count when this session began
   double wall_s_ = 0.0;           // wall time spent in the session's own work
