@@ -90,7 +90,7 @@ TEST(StepInvariants, HardeningContactsSameBitsWithOneAndTwoThreadsAndAnyRebuild)
   eager.initialise();
   for (int s = 0; s < 1500; ++s) {
     one.step();
-    eager.request_rebuild();
+    eager.move_particle(0, eager.particles.position[0]);  // a move, if in place: the list is rebuilt
     eager.step();
   }
   omp_set_num_threads(2);
@@ -113,7 +113,7 @@ TEST(StepInvariants, SameBitsWhenTheVerletListIsRebuiltEveryStep) {
   eager.initialise();
   for (int s = 0; s < 1500; ++s) {
     lazy.step();
-    eager.request_rebuild();
+    eager.move_particle(0, eager.particles.position[0]);  // a move, if in place: the list is rebuilt
     eager.step();
   }
   EXPECT_GT(lazy.rebuild_count, 1);
@@ -209,6 +209,31 @@ TEST(StepInvariants, ContactsApartAreLeftOutAndTouchWithTheLawsForce) {
   EXPECT_EQ(apart_after, 50);
   EXPECT_TRUE(sheared);
   EXPECT_GT(sim.energy.friction, 0.0);  // the shear released at separation, and any sliding
+}
+
+// A DE moved from outside the step (Simulation::move_particle) far beyond the
+// list's skin, onto another: the next step finds the pair and gives the contact
+// law's force at the new positions, F = -K_n (2R - D), K_n = E R (SPEC 3.4).
+// Written into the array instead, the list would not know of the pair (the
+// caches assume that only the step moves DEs).
+TEST(StepInvariants, ADeMovedFromOutsideTheStepMeetsItsNewNeighbours) {
+  Simulation sim = test::empty_simulation();
+  const double r = 0.01, young = sim.params.concrete.young_pa;
+  sim.particles.add(Vec3(0, 0, 0), r, 2400, Material::Concrete, false);
+  sim.particles.add(Vec3(1.0, 0, 0), r, 2400, Material::Concrete, false);
+  sim.initialise();
+  for (int s = 0; s < 3; ++s) sim.step();
+  const InteractionStore& st = sim.interactions;
+  ASSERT_EQ(st.size(), 0u);
+  const double distance = 2 * r - 1e-5;  // 10 um of overlap with DE 1
+  sim.move_particle(0, sim.particles.position[1] - Vec3(distance, 0, 0));
+  sim.step();  // forces at the positions after the move
+  ASSERT_EQ(st.size(), 1u);
+  const double expected = -young * r * (2 * r - distance);
+  EXPECT_NEAR(st.normal_force[0], expected, 1e-9 * std::fabs(expected));
+  EXPECT_LT(sim.particles.velocity[0].x(), 0.0);  // pushed back along -x
+  EXPECT_GT(sim.particles.velocity[1].x(), 0.0);
+  EXPECT_THROW(sim.move_particle(2, Vec3::Zero()), std::out_of_range);
 }
 
 // The per-DE index: interactions of DE p as first are [first_offset[p], first_offset[p+1]),

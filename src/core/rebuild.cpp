@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "contact/neighbour_search.hpp"
@@ -21,6 +23,12 @@ void Simulation::update_neighbours() {
     rebuild_body_contacts();
     mark_body_build();
   }
+}
+
+void Simulation::move_particle(Index p, const Vec3& x) {
+  if (p >= particles.size()) throw std::out_of_range("move_particle: no DE " + std::to_string(p));
+  particles.position[p] = x;
+  rebuild_requested_ = true;  // the displacement bound of the list and the skips no longer holds
 }
 
 bool Simulation::needs_rebuild() const {

@@ -66,9 +66,13 @@ class Simulation {
 
   // Energies of the last completed step n: kinetic (1/2) m v(n-1/2).v(n+1/2),
   // elastic at the positions x(n) its forces were computed from.
-  // Forces a neighbour rebuild at the next step (after radii or positions were
-  // changed from outside, e.g. by the packing builder).
-  void request_rebuild() { rebuild_requested_ = true; }
+  // Moves DE p to x (m) from outside the step, once initialise() has run (a
+  // scenario, a test, a script): the one way to, since the step's caches assume
+  // that only its own integration moves DEs. The neighbour list, the wall and body
+  // contacts and the force loop's skip caches are rebuilt before the next step's
+  // forces. The move is not work in the ledger. (Before initialise(), the arrays
+  // are written directly: initialise() builds everything from them.)
+  void move_particle(Index p, const Vec3& x);
 
   double kinetic_energy() const { return kinetic_; }
   double elastic_energy() const { return elastic_; }
@@ -144,8 +148,7 @@ class Simulation {
   // displacement since the last build, max_displacement_, is below
   // apart_wake_[k] units of (skin/2)/255 (at most the displacement then plus g/2, rounded
   // down): until then the loop leaves it out without reading it. Reset at every
-  // build of the list (DEs moved from outside the step need request_rebuild(), as
-  // for the list itself); all zeros gives the same results, only slower, so a
+  // build of the list (move_particle() forces one); all zeros gives the same results, only slower, so a
   // checkpoint need not hold it. The unit: the list is rebuilt before
   // max_displacement_ passes skin/2.
   std::vector<std::uint8_t> apart_wake_;

@@ -37,7 +37,7 @@ enum LinkFlag : std::uint8_t {
   // (fully fixed, at rest) and the interaction's last step gave exact zeros
   // (forces, shear, moment, energies), so while they stay frozen it is skipped
   // (docs/performance.md). Cleared when one of them stops being frozen, and at
-  // the rebuild after DEs were moved from outside the step (request_rebuild).
+  // the rebuild after a DE was moved from outside the step (Simulation::move_particle).
   kFrozenAtRest = 1u << 4,
   kBrokeInShear = 1u << 5,  // the link lost its cohesion by sliding (SPEC 3.2), not in tension
 };
