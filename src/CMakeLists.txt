@@ -15,6 +15,8 @@ target_link_libraries(demcrete_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX fmt::
 target_include_directories(demcrete_lib PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(demcrete_lib PRIVATE ${HDF5_DEFINITIONS} DEMCRETE_VERSION="${PROJECT_VERSION}")
 target_link_libraries(demcrete_lib PUBLIC ${HDF5_C_LIBRARIES})
+# The VTK snapshots' compression (io/vtk.cpp): Debian's zlib1g-dev.
+target_link_libraries(demcrete_lib PUBLIC ZLIB::ZLIB)
 # The scenario `demcrete run` runs with no argument is examples/impact-reference.toml
 # itself, compiled in at build time (again whenever the file changes).
 set(DEMCRETE_DEFAULT_SCENARIO ${PROJECT_SOURCE_DIR}/examples/impact-reference.toml)

@@ -14,6 +14,7 @@ packages=(
   python3-vtk9                # tests read the VTK output with a real VTK reader
   python3-matplotlib python3-numpy  # PNG plots
   libhdf5-dev                 # checkpoints (HDF5)
+  zlib1g-dev                  # the VTK snapshots' compression
   python3-h5py                # tests read the checkpoints with a real HDF5 reader
   clang libclang-rt-dev       # the libFuzzer harnesses of the readers (tools/fuzz.sh)
   pybind11-dev python3-pybind11 python3-dev  # the Python module demcrete (python/, docs/python.md)

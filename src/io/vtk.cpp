@@ -1,11 +1,13 @@
 #include "io/vtk.hpp"
 
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
-
-#include <cmath>
 
 #include "core/simulation.hpp"
 
@@ -13,22 +15,58 @@ namespace demcrete {
 
 namespace {
 
-// Binary blocks of the appended section, each preceded by its byte count (UInt64).
+// The appended section's arrays, each compressed as VTK's vtkZLibDataCompressor
+// writes them: a header of UInt64s (the number of blocks, the block size, the
+// size of the last block when partial or 0, each block's compressed size), then
+// the blocks, each compressed alone with zlib (so in parallel, the same bytes
+// whatever the thread count).
 class AppendedData {
  public:
+  static constexpr std::size_t kBlock = std::size_t(1) << 20;  // bytes of an uncompressed block
+
   std::uint64_t add(const void* data, std::size_t bytes) {
     const std::uint64_t offset = buffer_.size();
-    const std::uint64_t header = bytes;
-    append(&header, sizeof header);
-    append(data, bytes);
+    const std::size_t blocks = (bytes + kBlock - 1) / kBlock;
+    std::vector<std::string> packed(blocks);
+    const auto* in = static_cast<const Bytef*>(data);
+#pragma omp parallel for schedule(dynamic, 1) if (blocks > 1)
+    for (std::size_t b = 0; b < blocks; ++b) {
+      const std::size_t size = std::min(kBlock, bytes - b * kBlock);
+      uLongf length = compressBound(static_cast<uLong>(size));
+      packed[b].resize(length);
+      if (compress2(reinterpret_cast<Bytef*>(packed[b].data()), &length, in + b * kBlock, static_cast<uLong>(size),
+                    kLevel) == Z_OK)
+        packed[b].resize(length);
+      else
+        packed[b].clear();  // reported below, outside the parallel loop
+    }
+    std::vector<std::uint64_t> header{blocks, kBlock, bytes % kBlock};
+    for (const std::string& block : packed) {
+      if (block.empty()) throw std::runtime_error("vtk: zlib could not compress a block");
+      header.push_back(block.size());
+    }
+    append(header.data(), header.size() * sizeof(std::uint64_t));
+    for (const std::string& block : packed) append(block.data(), block.size());
     return offset;
   }
   const std::string& bytes() const { return buffer_; }
 
  private:
+  // zlib's fastest level: most of the gain of the best (a snapshot's values
+  // repeat little beyond their zero bytes), at several times its speed.
+  static constexpr int kLevel = Z_BEST_SPEED;
   void append(const void* data, std::size_t n) { buffer_.append(static_cast<const char*>(data), n); }
   std::string buffer_;
 };
+
+const char* type_name(VtkType type) {
+  switch (type) {
+    case VtkType::Float64: return "Float64";
+    case VtkType::Float32: return "Float32";
+    case VtkType::UInt8: return "UInt8";
+  }
+  return "Float64";
+}
 
 std::string data_array(const char* type, const std::string& name, int components, std::uint64_t offset) {
   char line[256];
@@ -38,37 +76,56 @@ std::string data_array(const char* type, const std::string& name, int components
   return line;
 }
 
+// The values as the field's type says, appended; returns the array's XML line.
+std::string add_values(AppendedData& data, const std::string& name, int components, const std::vector<double>& values,
+                       VtkType type) {
+  std::uint64_t offset = 0;
+  if (type == VtkType::Float32) {
+    const std::vector<float> narrow(values.begin(), values.end());
+    offset = data.add(narrow.data(), narrow.size() * sizeof(float));
+  } else if (type == VtkType::UInt8) {
+    std::vector<std::uint8_t> codes(values.size());
+    for (std::size_t k = 0; k < values.size(); ++k) codes[k] = static_cast<std::uint8_t>(values[k]);
+    offset = data.add(codes.data(), codes.size());
+  } else {
+    offset = data.add(values.data(), values.size() * sizeof(double));
+  }
+  return data_array(type_name(type), name, components, offset);
+}
+
 }  // namespace
 
 namespace {
 
 // Cells given by VTK connectivity, offsets and types (the common writer).
-void write_cells(const std::string& path, const std::vector<Vec3>& points, const std::vector<std::int64_t>& connectivity,
-                 const std::vector<std::int64_t>& offsets, const std::vector<std::uint8_t>& types,
-                 const std::vector<VtkField>& point_fields, const std::vector<VtkField>& cell_fields) {
+void write_cells(const std::string& path, const std::vector<Vec3>& points, VtkType points_type,
+                 const std::vector<std::int64_t>& connectivity, const std::vector<std::int64_t>& offsets,
+                 const std::vector<std::uint8_t>& types, const std::vector<VtkField>& point_fields,
+                 const std::vector<VtkField>& cell_fields) {
   const std::size_t n_points = points.size();
   const std::size_t n_cells = types.size();
   AppendedData data;
   std::string xml;
   xml += "<?xml version=\"1.0\"?>\n";
-  xml += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  xml += "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\" "
+         "compressor=\"vtkZLibDataCompressor\">\n";
   xml += "<UnstructuredGrid>\n";
   xml += "<Piece NumberOfPoints=\"" + std::to_string(n_points) + "\" NumberOfCells=\"" + std::to_string(n_cells) + "\">\n";
   xml += "<PointData>\n";
   for (const VtkField& f : point_fields) {
     if (f.values.size() != n_points * f.components) throw std::logic_error("vtk: point field size " + f.name);
-    xml += data_array("Float64", f.name, f.components, data.add(f.values.data(), f.values.size() * sizeof(double)));
+    xml += add_values(data, f.name, f.components, f.values, f.type);
   }
   xml += "</PointData>\n<CellData>\n";
   for (const VtkField& f : cell_fields) {
     if (f.values.size() != n_cells * f.components) throw std::logic_error("vtk: cell field size " + f.name);
-    xml += data_array("Float64", f.name, f.components, data.add(f.values.data(), f.values.size() * sizeof(double)));
+    xml += add_values(data, f.name, f.components, f.values, f.type);
   }
   xml += "</CellData>\n<Points>\n";
   std::vector<double> xyz(3 * n_points);
   for (std::size_t p = 0; p < n_points; ++p)
     for (int a = 0; a < 3; ++a) xyz[3 * p + a] = points[p][a];
-  xml += data_array("Float64", "Points", 3, data.add(xyz.data(), xyz.size() * sizeof(double)));
+  xml += add_values(data, "Points", 3, xyz, points_type);
   xml += "</Points>\n<Cells>\n";
   xml += data_array("Int64", "connectivity", 1, data.add(connectivity.data(), connectivity.size() * sizeof(std::int64_t)));
   xml += data_array("Int64", "offsets", 1, data.add(offsets.data(), offsets.size() * sizeof(std::int64_t)));
@@ -85,7 +142,8 @@ void write_cells(const std::string& path, const std::vector<Vec3>& points, const
 }  // namespace
 
 void write_vtu(const std::string& path, const std::vector<Vec3>& points, const std::vector<std::uint32_t>& lines,
-               const std::vector<VtkField>& point_fields, const std::vector<VtkField>& cell_fields) {
+               const std::vector<VtkField>& point_fields, const std::vector<VtkField>& cell_fields,
+               VtkType points_type) {
   const bool as_lines = !lines.empty();
   const std::size_t n_cells = as_lines ? lines.size() / 2 : points.size();
   std::vector<std::int64_t> connectivity, offsets(n_cells);
@@ -100,7 +158,7 @@ void write_vtu(const std::string& path, const std::vector<Vec3>& points, const s
       offsets[c] = static_cast<std::int64_t>(c + 1);
     }
   }
-  write_cells(path, points, connectivity, offsets, types, point_fields, cell_fields);
+  write_cells(path, points, points_type, connectivity, offsets, types, point_fields, cell_fields);
 }
 
 void write_body_vtu(const std::string& path, const RigidBody& body, int segments) {
@@ -147,15 +205,17 @@ void write_body_vtu(const std::string& path, const RigidBody& body, int segments
   VtkField velocity{"velocity_m_s", 3, {}};
   for (std::size_t p = 0; p < points.size(); ++p)
     for (int a = 0; a < 3; ++a) velocity.values.push_back(body.velocity[a]);
-  write_cells(path, points, connectivity, offsets, types, {velocity}, {});
+  write_cells(path, points, VtkType::Float64, connectivity, offsets, types, {velocity}, {});
 }
 
 void write_particles_vtu(const std::string& path, const Simulation& sim, const std::vector<VtkField>& extra) {
   const ParticleStore& P = sim.particles;
   const std::size_t n = P.size();
   std::vector<VtkField> fields;
-  VtkField radius{"radius_m", 1, {}}, velocity{"velocity_m_s", 3, {}}, spin{"angular_velocity_rad_s", 3, {}};
-  VtkField material{"material", 1, {}}, fixed{"fixed", 1, {}};
+  // Positions in full; the rest in the precision a figure needs.
+  VtkField radius{"radius_m", 1, {}, VtkType::Float32}, velocity{"velocity_m_s", 3, {}, VtkType::Float32};
+  VtkField spin{"angular_velocity_rad_s", 3, {}, VtkType::Float32};
+  VtkField material{"material", 1, {}, VtkType::UInt8}, fixed{"fixed", 1, {}, VtkType::UInt8};
   radius.values.reserve(n);
   velocity.values.reserve(3 * n);
   spin.values.reserve(3 * n);
@@ -176,7 +236,8 @@ void write_particles_vtu(const std::string& path, const Simulation& sim, const s
 void write_links_vtu(const std::string& path, const Simulation& sim) {
   const InteractionStore& s = sim.interactions;
   std::vector<std::uint32_t> lines;
-  VtkField state{"state", 1, {}}, force{"normal_force_n", 1, {}}, kind{"kind", 1, {}};
+  VtkField state{"state", 1, {}, VtkType::UInt8}, force{"normal_force_n", 1, {}, VtkType::Float32};
+  VtkField kind{"kind", 1, {}, VtkType::UInt8};
   for (std::size_t k = 0; k < s.size(); ++k) {
     if (!(s.history[k].flags & (kWasCohesive | kWasSteel))) continue;
     lines.push_back(s.first[k]);
@@ -190,7 +251,7 @@ void write_links_vtu(const std::string& path, const Simulation& sim) {
     write_vtu(path, {}, {}, {}, {});
     return;
   }
-  write_vtu(path, sim.particles.position, lines, {}, {state, force, kind});
+  write_vtu(path, sim.particles.position, lines, {}, {state, force, kind}, VtkType::Float32);  // lines to draw
 }
 
 void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) {

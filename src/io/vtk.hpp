@@ -1,7 +1,9 @@
 // VTK XML output for ParaView (SPEC 7): one .vtu per snapshot (DEs as points
-// with their fields; links as lines), binary "raw" appended data, and a .pvd
-// index listing the snapshots with their times.
+// with their fields; links as lines), binary appended data compressed with zlib
+// (as ParaView's own writer does), and a .pvd index listing the snapshots with
+// their times.
 #pragma once
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -12,17 +14,23 @@ namespace demcrete {
 class Simulation;
 struct RigidBody;
 
+// The type a field is written in: Float64, Float32 (7 digits: what a figure
+// needs), or UInt8 for codes (material, state, fixed).
+enum class VtkType : std::uint8_t { Float64, Float32, UInt8 };
+
 // A named per-point or per-cell field: 1 or 3 components.
 struct VtkField {
   std::string name;
   int components = 1;
   std::vector<double> values;  // size = count * components
+  VtkType type = VtkType::Float64;
 };
 
 // Writes points (as VTK_VERTEX cells, or as lines when `lines` is not empty:
 // pairs of point indices) with point data and cell data.
 void write_vtu(const std::string& path, const std::vector<Vec3>& points, const std::vector<std::uint32_t>& lines,
-               const std::vector<VtkField>& point_fields, const std::vector<VtkField>& cell_fields);
+               const std::vector<VtkField>& point_fields, const std::vector<VtkField>& cell_fields,
+               VtkType points_type = VtkType::Float64);
 
 // The DEs of a simulation: radius, velocity, angular velocity, material, fixed, plus extra fields.
 void write_particles_vtu(const std::string& path, const Simulation& sim, const std::vector<VtkField>& extra = {});

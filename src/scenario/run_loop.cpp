@@ -97,7 +97,7 @@ void add_standard_outputs(LoopControl& control, bool with_links, LinkSampleHook 
     if (!(has_time && c.header == "t_s")) control.columns.push_back(std::move(c));
   if (!with_links) return;
   for (SeriesColumn& c : link_series_columns(std::move(on_sample))) control.columns.push_back(std::move(c));
-  control.particle_fields = [](const Simulation& s) { return std::vector<VtkField>{{"damage", 1, damage_per_de(s)}}; };
+  control.particle_fields = [](const Simulation& s) { return std::vector<VtkField>{{"damage", 1, damage_per_de(s), VtkType::Float32}}; };
 }
 
 std::int64_t steps_for(const SimulationParams& p, double dt) {

@@ -49,6 +49,30 @@ for d in datasets:
     radii = pd.GetArray("radius_m")
     if radii is not None:
         check(all(radii.GetValue(i) > 0 for i in range(n)), "radii positive")
+# The last snapshot is the final state: its positions in full (Float64: final.csv's
+# 17 digits, bit for bit), velocity and radius in Float32 (7 digits), the codes in
+# UInt8, all through zlib-compressed appended data (what ParaView writes).
+last_file = os.path.join(out, "vtk", datasets[-1].get("file"))
+check('compressor="vtkZLibDataCompressor"' in open(last_file, "rb").read(2000).decode("latin-1"),
+      "snapshots are zlib-compressed")
+reader = vtk.vtkXMLUnstructuredGridReader()
+reader.SetFileName(last_file)
+reader.Update()
+grid = reader.GetOutput()
+pd = grid.GetPointData()
+points = grid.GetPoints()
+check(points.GetDataType() == vtk.VTK_DOUBLE, "positions in Float64")
+check(pd.GetArray("velocity_m_s").GetDataType() == vtk.VTK_FLOAT, "velocity in Float32")
+check(pd.GetArray("material").GetDataType() == vtk.VTK_UNSIGNED_CHAR, "material in UInt8")
+codes = {"concrete": 0, "steel": 1}
+for i in range(0, n, max(1, n // 200)):
+    row = final[i + 1]
+    check(list(points.GetPoint(i)) == [float(v) for v in row[0:3]], f"DE {i}: position as in final.csv")
+    check(abs(pd.GetArray("radius_m").GetValue(i) - float(row[3])) <= 1e-7 * float(row[3]), f"DE {i}: radius")
+    v = pd.GetArray("velocity_m_s").GetTuple3(i)
+    check(all(abs(v[a] - float(row[4 + a])) <= 1e-7 * abs(float(row[4 + a])) + 1e-30 for a in range(3)),
+          f"DE {i}: velocity to 7 digits")
+    check(pd.GetArray("material").GetValue(i) == codes[row[7]], f"DE {i}: material")
 links = ET.parse(os.path.join(out, "vtk", "links.pvd")).getroot().findall(".//DataSet")
 check(len(links) == len(datasets), "links.pvd")
 for d in links:
