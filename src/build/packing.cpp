@@ -48,11 +48,14 @@ double draw_radius(const PackingSpec& spec, std::mt19937_64& rng) {
 // radius <= r_max can only overlap obstacles of the 27 cells around its centre.
 class ObstacleGrid {
  public:
-  ObstacleGrid(const std::vector<Vec3>& centres, const std::vector<double>& radii, const Vec3& box, double r_max)
+  // With `margin`, the cells are that much larger: the obstacles within r +
+  // r_obstacle + margin of a DE are in its 27 cells too (candidates()).
+  ObstacleGrid(const std::vector<Vec3>& centres, const std::vector<double>& radii, const Vec3& box, double r_max,
+               double margin = 0.0)
       : centres_(centres), radii_(radii) {
     double r_obstacle = 0.0;
     for (double r : radii) r_obstacle = std::max(r_obstacle, r);
-    cell_ = r_obstacle + r_max;
+    cell_ = r_obstacle + r_max + margin;
     for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(box[a] / cell_));
     cells_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
     for (std::size_t k = 0; k < centres.size(); ++k) cells_[index(coords(centres[k]))].push_back(k);
@@ -66,6 +69,20 @@ class ObstacleGrid {
           for (std::size_t o : cells_[index({i, j, k})])
             if ((centres_[o] - x).norm() < radii_[o] + r) return true;
     return false;
+  }
+  // Appends, in increasing order, the obstacles within r + r_obstacle + margin
+  // of x (margin at most the grid's).
+  void candidates(const Vec3& x, double r, double margin, std::vector<std::size_t>& out) const {
+    const std::size_t first = out.size();
+    const std::array<int, 3> c = coords(x);
+    for (int i = std::max(0, c[0] - 1); i <= std::min(n_[0] - 1, c[0] + 1); ++i)
+      for (int j = std::max(0, c[1] - 1); j <= std::min(n_[1] - 1, c[1] + 1); ++j)
+        for (int k = std::max(0, c[2] - 1); k <= std::min(n_[2] - 1, c[2] + 1); ++k)
+          for (std::size_t o : cells_[index({i, j, k})]) {
+            const double reach = r + radii_[o] + margin;
+            if ((centres_[o] - x).squaredNorm() <= reach * reach) out.push_back(o);
+          }
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
   }
 
  private:
@@ -155,22 +172,45 @@ Packing build_packing(const PackingSpec& spec) {
       if (round_wall && std::hypot(x[p].x() - wall_radius, x[p].y() - wall_radius) > wall_radius - radii[p]) continue;
       if (!obstacles.overlaps(x[p], radii[p])) break;
     }
-  std::vector<CandidatePair> pairs;
+  // Candidate pairs (first, second), sorted: DE pairs, and a DE with obstacle o
+  // as (DE, n + o), so that a DE's obstacles follow its DE partners.
+  std::vector<CandidatePair> pairs, de_pairs, obstacle_pairs;
   std::vector<Vec3> x_at_search;
-  // DEs then obstacles, for the neighbour search.
-  std::vector<Vec3> all_x;
-  std::vector<double> all_r;
-  const double skin = 0.3 * radii.back();
+  const double skin = 1.0 * radii.back();
+  // The obstacles never move: their grid is built once, with cells that hold
+  // every candidate within the skin (the DE-DE search leaves them out).
+  const ObstacleGrid obstacle_candidates(spec.obstacle_centres, spec.obstacle_radii, box, spec.r_max_m, skin);
+  auto search = [&]() {
+    find_pairs(x, radii, 1.0, skin, de_pairs);
+    obstacle_pairs.clear();
+    if (caged) {
+      std::vector<std::vector<CandidatePair>> per_thread;
+#pragma omp parallel
+      {
+#pragma omp single
+        per_thread.resize(static_cast<std::size_t>(omp_get_num_threads()));
+        const std::size_t nt = per_thread.size(), tid = static_cast<std::size_t>(omp_get_thread_num());
+        std::vector<std::size_t> near;
+        for (std::size_t p = n * tid / nt; p < n * (tid + 1) / nt; ++p) {
+          near.clear();
+          obstacle_candidates.candidates(x[p], radii[p], skin, near);
+          for (std::size_t o : near) per_thread[tid].push_back({static_cast<Index>(p), static_cast<Index>(n + o)});
+        }
+      }
+      for (const auto& part : per_thread) obstacle_pairs.insert(obstacle_pairs.end(), part.begin(), part.end());
+    }
+    pairs.resize(de_pairs.size() + obstacle_pairs.size());
+    std::merge(de_pairs.begin(), de_pairs.end(), obstacle_pairs.begin(), obstacle_pairs.end(), pairs.begin(),
+               [](const CandidatePair& a, const CandidatePair& b) {
+                 return a.first != b.first ? a.first < b.first : a.second < b.second;
+               });
+  };
   double worst = 1e300;
   auto compute_forces = [&]() {
     double max_move2 = 0.0;
     for (std::size_t p = 0; p < x_at_search.size(); ++p) max_move2 = std::max(max_move2, (x[p] - x_at_search[p]).squaredNorm());
     if (x_at_search.empty() || 4.0 * max_move2 > skin * skin) {
-      all_x.assign(x.begin(), x.end());
-      all_x.insert(all_x.end(), spec.obstacle_centres.begin(), spec.obstacle_centres.end());
-      all_r.assign(radii.begin(), radii.end());
-      all_r.insert(all_r.end(), spec.obstacle_radii.begin(), spec.obstacle_radii.end());
-      find_pairs(all_x, all_r, 1.0, skin, pairs);
+      search();
       x_at_search = x;
     }
     std::fill(f.begin(), f.end(), Vec3::Zero());
@@ -178,17 +218,19 @@ Packing build_packing(const PackingSpec& spec) {
     std::fill(largest.begin(), largest.end(), 0.0);
     worst = 0.0;
     for (const CandidatePair& c : pairs) {
-      if (c.first >= n) continue;  // two obstacles
       const bool obstacle = c.second >= n;
       const Vec3& xs = obstacle ? spec.obstacle_centres[c.second - n] : x[c.second];
       const double rs = obstacle ? spec.obstacle_radii[c.second - n] : radii[c.second];
       Vec3 d = xs - x[c.first];
+      // Clearly apart (by more than round-off): no force, and no square root.
+      const double reach = radii[c.first] + rs;
+      if (d.squaredNorm() > reach * reach * (1.0 + 1e-9)) continue;
       double distance = d.norm();
       if (distance < 1e-12 * radii.back()) {  // coincident centres: separate along a fixed axis
         d = Vec3::UnitX();
         distance = 1.0;
       }
-      const double overlap = radii[c.first] + rs - distance;
+      const double overlap = reach - distance;
       if (overlap <= 0.0) continue;
       worst = std::max(worst, overlap / std::min(radii[c.first], rs));
       if (caged) {
