@@ -47,6 +47,10 @@ for row in rows:
     if perforated: assert 0.0 < float(row["residual_velocity_m_s"]) < v, row
 PY
 grep -q "^ballistic limit: missile.velocity_m_s = " "$WORK/first.out" || fail "no result line: $(cat "$WORK/first.out")"
+# Its plots, as the search draws them when tools/ is there (left out above).
+/usr/bin/python3 "$SRC/tools/plot_sweep.py" "$WORK/bl" --quiet > "$WORK/plot.out" 2>&1 ||
+  fail "plot_sweep.py on the search's folder: $(cat "$WORK/plot.out")"
+ls "$WORK"/bl/plots/*.png > /dev/null 2>&1 || fail "no plot in $WORK/bl/plots: $(cat "$WORK/plot.out")"
 run_search "$WORK/again.out"
 ! grep -q ": running" "$WORK/again.out" || fail "the search started again ran again: $(cat "$WORK/again.out")"
 [ "$(grep '^ballistic limit' "$WORK/first.out")" = "$(grep '^ballistic limit' "$WORK/again.out")" ] ||

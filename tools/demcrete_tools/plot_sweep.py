@@ -35,11 +35,16 @@ def number(s):
 
 
 class Sweep:
-    """sweep.json, the completed rows of sweep.csv, and each row's summary.json."""
+    """sweep.json (a sweep's) or ballistic.json (a ballistic-limit search's), the completed
+    rows of sweep.csv, and each row's summary.json."""
 
     def __init__(self, folder):
         self.folder = folder
-        self.keys = [v.split("=", 1)[0] for v in json.load(open(os.path.join(folder, "sweep.json")))["vary"]]
+        manifest = os.path.join(folder, "sweep.json")
+        if os.path.isfile(manifest):
+            self.keys = [v.split("=", 1)[0] for v in json.load(open(manifest))["vary"]]
+        else:
+            self.keys = [json.load(open(os.path.join(folder, "ballistic.json")))["key"]]
         self.rows = [r for r in csv.DictReader(open(os.path.join(folder, "sweep.csv"))) if r["status"] == "completed"]
         self.x_key = self.keys[0]
         for r in self.rows:
