@@ -174,6 +174,7 @@ class SimulationHandle {
   const std::string& out() const { return out_; }
   bool done() const { return run_->done(); }
   std::int64_t steps_left() const { return run_->session().steps_left(); }
+  double wall_s() const { return run_->session().wall_s(); }
 
  private:
   // One call at a time: a second Python thread stepping the same run would race.
@@ -313,6 +314,8 @@ void bind_simulation(py::module_& m) {
       .def_property_readonly("dt_s", [](SimulationHandle& h) { return h.simulation().dt; })
       .def_property_readonly("done", &SimulationHandle::done, "The run has ended: step() does nothing more.")
       .def_property_readonly("steps_left", &SimulationHandle::steps_left)
+      .def_property_readonly("wall_s", [](SimulationHandle& h) { return h.wall_s(); },
+                             "Wall time (s) the run's own loop has taken so far (summary.json's wall_s).")
       .def_property_readonly("out", &SimulationHandle::out, "The run's folder: series.csv, vtk/ as it runs")
       .def_property_readonly("particles", [](py::object self) { return Particles{{self}}; })
       .def_property_readonly("links", [](py::object self) { return Links{{self}}; })

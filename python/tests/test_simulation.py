@@ -68,8 +68,11 @@ def test_energies_and_summary(block):
     assert list(row) == header
     last = open(sim.out + "/series.csv").read().splitlines()[-1].split(",")
     assert [float(v) for v in last] == [float(f"{v:.9g}") for v in row.values()]
+    before = sim.wall_s
+    assert before > 0.0
     s = sim.summary()
     assert s["steps"] == 50 and s["simulated_time_s"] == sim.t_s
+    assert s["wall_s"] >= before
     assert sim.step(10) == 10  # a summary does not end the run
 
 

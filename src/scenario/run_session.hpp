@@ -35,6 +35,9 @@ class RunSession {
   // The values of the last row this session wrote to series.csv (the columns of
   // control().columns, unrounded); empty before its first row.
   const std::vector<double>& last_series_row() const { return last_row_; }
+  // Wall time (s) of the session's own work so far (its steps, samples,
+  // snapshots, checkpoints): summary.json's wall_s.
+  double wall_s() const { return wall_s_; }
   // The loop so far (series.csv flushed): what run_loop returns at its end.
   LoopResult result();
   // Writes a checkpoint of the state after the last step, as the loop writes them
