@@ -64,8 +64,6 @@ class Simulation {
   // wall and body contacts, gather per DE, integrate, move walls and bodies.
   void step();
 
-  // Energies of the last completed step n: kinetic (1/2) m v(n-1/2).v(n+1/2),
-  // elastic at the positions x(n) its forces were computed from.
   // Moves DE p to x (m) from outside the step, once initialise() has run (a
   // scenario, a test, a script): the one way to, since the step's caches assume
   // that only its own integration moves DEs. The neighbour list, the wall and body
@@ -74,6 +72,8 @@ class Simulation {
   // are written directly: initialise() builds everything from them.)
   void move_particle(Index p, const Vec3& x);
 
+  // Energies of the last completed step n: kinetic (1/2) m v(n-1/2).v(n+1/2),
+  // elastic at the positions x(n) its forces were computed from.
   double kinetic_energy() const { return kinetic_; }
   double elastic_energy() const { return elastic_; }
   EnergySnapshot energy_snapshot() const;
