@@ -51,8 +51,8 @@ class ObstacleGrid {
   // With `margin`, the cells are that much larger: the obstacles within r +
   // r_obstacle + margin of a DE are in its 27 cells too (candidates()).
   ObstacleGrid(const std::vector<Vec3>& centres, const std::vector<double>& radii, const Vec3& box, double r_max,
-               double margin = 0.0)
-      : centres_(centres), radii_(radii) {
+               double margin)
+      : centres_(centres), radii_(radii), margin_(margin) {
     double r_obstacle = 0.0;
     for (double r : radii) r_obstacle = std::max(r_obstacle, r);
     cell_ = r_obstacle + r_max + margin;
@@ -70,16 +70,15 @@ class ObstacleGrid {
             if ((centres_[o] - x).norm() < radii_[o] + r) return true;
     return false;
   }
-  // Appends, in increasing order, the obstacles within r + r_obstacle + margin
-  // of x (margin at most the grid's).
-  void candidates(const Vec3& x, double r, double margin, std::vector<std::size_t>& out) const {
+  // Appends, in increasing order, the obstacles within r + r_obstacle + margin of x.
+  void candidates(const Vec3& x, double r, std::vector<std::size_t>& out) const {
     const std::size_t first = out.size();
     const std::array<int, 3> c = coords(x);
     for (int i = std::max(0, c[0] - 1); i <= std::min(n_[0] - 1, c[0] + 1); ++i)
       for (int j = std::max(0, c[1] - 1); j <= std::min(n_[1] - 1, c[1] + 1); ++j)
         for (int k = std::max(0, c[2] - 1); k <= std::min(n_[2] - 1, c[2] + 1); ++k)
           for (std::size_t o : cells_[index({i, j, k})]) {
-            const double reach = r + radii_[o] + margin;
+            const double reach = r + radii_[o] + margin_;
             if ((centres_[o] - x).squaredNorm() <= reach * reach) out.push_back(o);
           }
     std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
@@ -94,6 +93,7 @@ class ObstacleGrid {
   std::size_t index(const std::array<int, 3>& c) const { return (static_cast<std::size_t>(c[0]) * n_[1] + c[1]) * n_[2] + c[2]; }
   const std::vector<Vec3>& centres_;
   const std::vector<double>& radii_;
+  double margin_ = 0.0;
   double cell_ = 1.0;
   int n_[3] = {1, 1, 1};
   std::vector<std::vector<std::size_t>> cells_;
@@ -164,7 +164,11 @@ Packing build_packing(const PackingSpec& spec) {
   // With obstacles, a DE starts where it does not overlap one (up to 200 tries):
   // a DE too large to pass between obstacles (a rebar mesh) must not start on
   // the wrong side of them, where it would stay stuck.
-  const ObstacleGrid obstacles(spec.obstacle_centres, spec.obstacle_radii, box, spec.r_max_m);
+  // The obstacles never move: one grid for the placement and for the pair
+  // search, whose cells hold every obstacle within the skin of a DE (the DE-DE
+  // search leaves them out).
+  const double skin = 1.0 * radii.back();
+  const ObstacleGrid obstacles(spec.obstacle_centres, spec.obstacle_radii, box, spec.r_max_m, skin);
   for (std::size_t p = 0; p < n; ++p)
     for (int attempt = 0; attempt < 200; ++attempt) {
       x[p] = Vec3(radii[p] + (box.x() - 2 * radii[p]) * u01(rng), radii[p] + (box.y() - 2 * radii[p]) * u01(rng),
@@ -176,10 +180,6 @@ Packing build_packing(const PackingSpec& spec) {
   // as (DE, n + o), so that a DE's obstacles follow its DE partners.
   std::vector<CandidatePair> pairs, de_pairs, obstacle_pairs;
   std::vector<Vec3> x_at_search;
-  const double skin = 1.0 * radii.back();
-  // The obstacles never move: their grid is built once, with cells that hold
-  // every candidate within the skin (the DE-DE search leaves them out).
-  const ObstacleGrid obstacle_candidates(spec.obstacle_centres, spec.obstacle_radii, box, spec.r_max_m, skin);
   auto search = [&]() {
     find_pairs(x, radii, 1.0, skin, de_pairs);
     obstacle_pairs.clear();
@@ -193,7 +193,7 @@ Packing build_packing(const PackingSpec& spec) {
         std::vector<std::size_t> near;
         for (std::size_t p = n * tid / nt; p < n * (tid + 1) / nt; ++p) {
           near.clear();
-          obstacle_candidates.candidates(x[p], radii[p], skin, near);
+          obstacles.candidates(x[p], radii[p], near);
           for (std::size_t o : near) per_thread[tid].push_back({static_cast<Index>(p), static_cast<Index>(n + o)});
         }
       }
