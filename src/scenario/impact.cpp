@@ -229,7 +229,7 @@ class ImpactRun : public PreparedRun {
     };
     // What observe and stop accumulate, for the checkpoints.
     control.save_state = [this](std::map<std::string, std::vector<double>>& state) {
-      state["next_section_"] = {static_cast<double>(next_section_)};
+      state["next_section"] = {static_cast<double>(next_section_)};
       state["rest_since_s"] = {rest_since_};
       state["max_penetration"] = {max_penetration_, time_of_max_penetration_};
       state["hardening_max"] = {maxima_.hardening, maxima_.time_of_hardening};
@@ -242,7 +242,7 @@ class ImpactRun : public PreparedRun {
           throw CheckpointError(settings.restart_from, "damaged: no scenario_state " + name + " of " + std::to_string(n));
         return it->second;
       };
-      next_section_ = static_cast<std::size_t>(values("next_section_", 1)[0]);
+      next_section_ = static_cast<std::size_t>(values("next_section", 1)[0]);
       rest_since_ = values("rest_since_s", 1)[0];
       const auto pen = values("max_penetration", 2), hard = values("hardening_max", 2), tens = values("tension_max", 2);
       max_penetration_ = pen[0], time_of_max_penetration_ = pen[1];
