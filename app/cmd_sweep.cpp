@@ -1,9 +1,10 @@
 // demcrete sweep SCENARIO.toml --vary KEY=V1,V2,... [--vary ...] [--jobs N] [--threads N]
-//                [--out DIR] [--set KEY=VALUE]... [--quiet]
+//                [--out DIR] [--set KEY=VALUE]... [--quiet] [--prepare | --point K | --collect]
 // Runs the scenario once per point of the product of the --vary lists, each point an
 // ordinary `demcrete run` folder under the sweep's folder, run as its own process;
 // a sweep started again on its folder skips the finished points and continues the
-// interrupted ones from their checkpoints (docs/sweeps.md).
+// interrupted ones from their checkpoints. --prepare, --point and --collect split a
+// sweep over the tasks of a job array (docs/sweeps.md).
 #include <omp.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -40,6 +41,7 @@ constexpr const char* kManifestName = "sweep.json";
 struct Child {
   pid_t pid = 0;
   std::size_t point = 0;
+  std::unique_ptr<SweepLock> lock;  // the point's, held while it runs
 };
 
 struct SweepOptions {
@@ -50,13 +52,21 @@ struct SweepOptions {
   int jobs = 1;
   int threads = 0;
   bool quiet = false;
+  bool prepare = false;  // write the folder and its manifest, list the points, run nothing
+  int point = 0;         // run this point alone (1-based; 0: every point)
+  bool collect = false;  // run nothing: sweep.csv and the plots from the points finished
 };
 
 int sweep(const SweepOptions& o) {
   return with_exit_status([&]() -> int {
     if (o.jobs < 1) throw InputError("--jobs", -1, "must be at least 1");
+    if (o.prepare + (o.point != 0) + o.collect > 1)
+      throw InputError("--prepare, --point, --collect", -1, "give at most one of them");
+    if (o.point != 0 && o.jobs != 1) throw InputError("--point", -1, "runs one point: --jobs does not apply");
     const std::vector<VariedKey> varied = parse_vary(o.vary, o.sets);
     const std::vector<SweepPoint> points = sweep_points(varied);
+    if (o.point < 0 || static_cast<std::size_t>(o.point) > points.size())
+      throw InputError("--point", -1, "must be from 1 to " + std::to_string(points.size()) + ", this sweep's points");
     const std::string text = read_input_file(o.scenario, bounds::kMaxScenarioBytes, "scenario file");
     // Every point is checked as `demcrete run --check` would, before any work.
     std::string name;
@@ -77,27 +87,45 @@ int sweep(const SweepOptions& o) {
                               for (const SweepPoint& p : points) names.push_back(p.name);
                               return names;
                             }()}};
-    const auto lock = claim_sweep_folder(folder, kManifestName, manifest, {"scenario_text", "set", "vary"});
+    const std::vector<std::string> same{"scenario_text", "set", "vary"};
+    if (o.prepare) {
+      claim_sweep_folder(folder, kManifestName, manifest, same);
+      for (std::size_t k = 0; k < points.size(); ++k) std::printf("%zu %s\n", k + 1, points[k].name.c_str());
+      return 0;
+    }
+    // A whole sweep holds the folder; a single point (a job array's task) or a
+    // collection needs the folder prepared, and holds only the point it runs.
+    std::unique_ptr<SweepLock> lock;
+    if (o.point != 0 || o.collect)
+      check_sweep_folder(folder, kManifestName, manifest, same);
+    else
+      lock = claim_sweep_folder(folder, kManifestName, manifest, same);
     const int total_threads = o.threads > 0 ? o.threads : omp_get_num_procs();
     const int threads = std::max(1, total_threads / o.jobs);
     std::vector<std::size_t> pending;
-    std::vector<int> outcome(points.size(), -1);  // exit status of this invocation's run, -1: not run
-    std::vector<PointState> state(points.size());
+    std::size_t finished = 0;
     for (std::size_t k = 0; k < points.size(); ++k) {
-      state[k] = point_state(folder / points[k].name);
-      if (state[k] == PointState::kDone) continue;
-      pending.push_back(k);
+      if (point_state(folder / points[k].name) == PointState::kDone) {
+        ++finished;
+        continue;
+      }
+      if (!o.collect && (o.point == 0 || k + 1 == static_cast<std::size_t>(o.point))) pending.push_back(k);
     }
-    if (!o.quiet)
+    if (!o.quiet && !o.collect)
       std::printf("demcrete: sweep of %zu points in %s: %zu finished, %zu to run (%d at a time, %d threads each)\n",
-                  points.size(), folder.c_str(), points.size() - pending.size(), pending.size(), o.jobs, threads);
+                  points.size(), folder.c_str(), finished, pending.size(), o.jobs, threads);
+    if (o.point != 0 && pending.empty() && !o.quiet)
+      std::printf("  %s: already finished\n", points[o.point - 1].name.c_str());
     std::fflush(stdout);
 
     install_interrupt_handlers();
     std::vector<Child> running;
+    std::vector<std::string> elsewhere;  // points held by another process
+    int failed = 0;
     std::size_t next = 0;
     int forwarded = 0;
-    while (next < pending.size() || !running.empty()) {
+    // Stopped by a signal, the sweep starts no other point and waits for those running.
+    while ((forwarded == 0 && next < pending.size()) || !running.empty()) {
       const int signal = interrupt_signal();
       if (signal != 0 && forwarded == 0) {
         // Each point checkpoints and stops; the sweep continues them when started again.
@@ -106,12 +134,26 @@ int sweep(const SweepOptions& o) {
       }
       while (forwarded == 0 && next < pending.size() && static_cast<int>(running.size()) < o.jobs) {
         const std::size_t k = pending[next++];
+        const fs::path dir = folder / points[k].name;
+        // The point's state is read under its lock: another process may have run it meanwhile.
+        std::unique_ptr<SweepLock> point_lock;
+        try {
+          point_lock = lock_point(folder, points[k].name);
+        } catch (const InputError& e) {
+          if (o.point != 0) throw;
+          if (!o.quiet) std::printf("  %s: skipped (%s)\n", points[k].name.c_str(), e.what());
+          elsewhere.push_back(points[k].name);
+          continue;
+        }
+        const PointState state = point_state(dir);
+        if (state == PointState::kDone) continue;
         const std::vector<std::string> args =
-            point_command(folder / points[k].name, state[k], o.scenario, o.sets, points[k].sets, threads);
-        running.push_back({spawn_point(args, folder / "logs" / (points[k].name + ".log")), k});
-        if (!o.quiet) std::printf("  %s: %s\n", points[k].name.c_str(), state[k] == PointState::kResumable ? "continued" : "started");
+            point_command(dir, state, o.scenario, o.sets, points[k].sets, threads);
+        running.push_back({spawn_point(args, folder / "logs" / (points[k].name + ".log")), k, std::move(point_lock)});
+        if (!o.quiet) std::printf("  %s: %s\n", points[k].name.c_str(), state == PointState::kResumable ? "continued" : "started");
         std::fflush(stdout);
       }
+      if (running.empty()) continue;
       int status = 0;
       const pid_t done = ::waitpid(-1, &status, WNOHANG);
       if (done <= 0) {
@@ -121,13 +163,14 @@ int sweep(const SweepOptions& o) {
       for (std::size_t r = 0; r < running.size(); ++r) {
         if (running[r].pid != done) continue;
         const std::size_t k = running[r].point;
-        outcome[k] = exit_code(status);
+        const int outcome = exit_code(status);
+        if (outcome != 0 && outcome != 130 && outcome != 143) ++failed;
         if (!o.quiet)
           std::printf("  %s: %s\n", points[k].name.c_str(),
-                      outcome[k] == 0 ? "finished"
-                      : outcome[k] == 130 || outcome[k] == 143
+                      outcome == 0 ? "finished"
+                      : outcome == 130 || outcome == 143
                           ? "stopped (checkpointed)"
-                          : ("failed, exit status " + std::to_string(outcome[k]) + " (logs/" + points[k].name + ".log)")
+                          : ("failed, exit status " + std::to_string(outcome) + " (logs/" + points[k].name + ".log)")
                                 .c_str());
         std::fflush(stdout);
         running.erase(running.begin() + static_cast<std::ptrdiff_t>(r));
@@ -135,6 +178,14 @@ int sweep(const SweepOptions& o) {
       }
     }
 
+    if (o.point != 0) {  // one point: the table is the collection's to write
+      if (forwarded != 0) {
+        std::fprintf(stderr, "demcrete: point %d stopped by %s; continue with the same command\n", o.point,
+                     signal_name(forwarded));
+        return 128 + forwarded;
+      }
+      return failed == 0 ? 0 : 1;
+    }
     const SweepTable table = collect_sweep(folder, varied, points);
     write_text_atomically((folder / "sweep.csv").string(), table.csv);
     if (forwarded != 0) {
@@ -147,8 +198,10 @@ int sweep(const SweepOptions& o) {
       std::printf("sweep: %zu of %zu points finished; %s\n", table.completed, points.size(),
                   (folder / "sweep.csv").c_str());
     if (table.completed != points.size()) {
-      std::fprintf(stderr, "demcrete: %zu points did not finish (their logs are in %s)\n", points.size() - table.completed,
-                   (folder / "logs").c_str());
+      const std::size_t left = points.size() - table.completed;
+      std::fprintf(stderr, "demcrete: %zu point%s not finished (logs in %s%s)\n", left, left == 1 ? "" : "s",
+                   (folder / "logs").c_str(),
+                   elsewhere.empty() ? "" : "; some are running in another process");
       return 1;
     }
     return 0;
@@ -169,6 +222,13 @@ void add_sweep_command(CLI::App& app, int& status) {
   cmd->add_option("--threads", options->threads, "Threads in all, shared out among the jobs (default: all cores)")
       ->check(CLI::Range(0, 65536));
   cmd->add_flag("--quiet", options->quiet, "No progress lines");
+  cmd->add_flag("--prepare", options->prepare,
+                "Write the sweep's folder and manifest, print its points (K NAME, one a line) and run nothing");
+  cmd->add_option("--point", options->point,
+                  "Run point K alone (1-based, as --prepare lists them) in a prepared folder, e.g. a job array's task")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_flag("--collect", options->collect,
+                "Run nothing: write sweep.csv and the plots from the points of a prepared folder that have finished");
   cmd->callback([options, &status]() { status = sweep(*options); });
 }
 

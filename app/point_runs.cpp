@@ -24,8 +24,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr const char* kLockName = ".demcrete-sweep.lock";
-
 std::string self_executable() {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
@@ -44,34 +42,66 @@ void set_aside(const fs::path& dir) {
   }
 }
 
+std::string host_name() {
+  char name[256] = {};
+  if (::gethostname(name, sizeof name - 1) != 0) return "unknown-host";
+  return name;
+}
+
+// Whether the non-empty `folder` holds the sweep of `manifest` (every key of `same`).
+void check_manifest(const fs::path& folder, const char* manifest_name, const json& manifest,
+                    const std::vector<std::string>& same) {
+  const fs::path m = folder / manifest_name;
+  json old;
+  try {
+    old = json::parse(read_input_file(m.string(), 2 * bounds::kMaxScenarioBytes, "sweep manifest"));
+  } catch (const json::exception&) {
+    throw InputError(m.string(), -1, "is damaged; choose another --out");
+  }
+  for (const std::string& key : same)
+    if (!old.is_object() || !old.contains(key) || old[key] != manifest[key])
+      throw InputError(folder.string(), -1,
+                       "holds another sweep (its " + key + " differs: " + manifest_name + "); choose another --out");
+}
+
 }  // namespace
 
-SweepLock::SweepLock(const fs::path& folder) : path_(folder / kLockName) {
+SweepLock::SweepLock(const fs::path& folder, const std::string& name, const std::string& what) : path_(folder / name) {
+  const std::string host = host_name();
   for (int attempt = 0; attempt < 2; ++attempt) {
     const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd >= 0) {
-      const std::string pid = std::to_string(::getpid()) + "\n";
-      const bool written = ::write(fd, pid.data(), pid.size()) == static_cast<ssize_t>(pid.size());
+      const std::string holder = std::to_string(::getpid()) + " " + host + "\n";
+      const bool written = ::write(fd, holder.data(), holder.size()) == static_cast<ssize_t>(holder.size());
       ::close(fd);
-      if (!written) throw InputError(folder.string(), -1, "cannot write the sweep's lock file");
+      if (!written) throw InputError(folder.string(), -1, "cannot write the lock file " + name);
       return;
     }
     if (errno != EEXIST)
-      throw InputError(folder.string(), -1, std::string("cannot create the sweep's lock file: ") + std::strerror(errno));
-    long holder = 0;
-    std::ifstream(path_) >> holder;
-    if (holder > 0 && holder != ::getpid() && ::kill(static_cast<pid_t>(holder), 0) == 0)
+      throw InputError(folder.string(), -1, "cannot create the lock file " + name + ": " + std::strerror(errno));
+    long pid = 0;
+    std::string holder_host;
+    std::ifstream(path_) >> pid >> holder_host;
+    if (holder_host.empty()) holder_host = host;  // a lock written before the host was recorded
+    if (holder_host != host)
       throw InputError(folder.string(), -1,
-                       "another sweep (pid " + std::to_string(holder) + ") is running in this folder; choose another --out");
+                       what + ": held by pid " + std::to_string(pid) + " on " + holder_host + " (" + name +
+                           "; if that process is gone, remove the file)");
+    if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) == 0)
+      throw InputError(folder.string(), -1, what + ": held by pid " + std::to_string(pid) + " (" + name + ")");
     std::error_code ec;
-    fs::remove(path_, ec);  // left by a sweep that was killed
+    fs::remove(path_, ec);  // left by a process that was killed
   }
-  throw InputError(folder.string(), -1, "cannot take the sweep's lock file");
+  throw InputError(folder.string(), -1, "cannot take the lock file " + name);
 }
 
 SweepLock::~SweepLock() {
   std::error_code ec;
   fs::remove(path_, ec);
+}
+
+std::unique_ptr<SweepLock> lock_point(const fs::path& folder, const std::string& point) {
+  return std::make_unique<SweepLock>(folder, ".demcrete-point-" + point + ".lock", "point " + point + " is running elsewhere");
 }
 
 std::unique_ptr<SweepLock> claim_sweep_folder(const fs::path& folder, const char* manifest_name, const json& manifest,
@@ -80,25 +110,25 @@ std::unique_ptr<SweepLock> claim_sweep_folder(const fs::path& folder, const char
   const bool existed = fs::exists(folder, ec);
   if (existed && !fs::is_directory(folder, ec)) throw InputError(folder.string(), -1, "is not a folder");
   if (existed && !fs::is_empty(folder, ec)) {
-    const fs::path m = folder / manifest_name;
-    if (!fs::exists(m, ec))
+    if (!fs::exists(folder / manifest_name, ec))
       throw InputError(folder.string(), -1,
                        std::string("is not empty and holds no sweep (no ") + manifest_name + "); choose another --out");
-    json old;
-    try {
-      old = json::parse(read_input_file(m.string(), 2 * bounds::kMaxScenarioBytes, "sweep manifest"));
-    } catch (const json::exception&) {
-      throw InputError(m.string(), -1, "is damaged; choose another --out");
-    }
-    for (const std::string& key : same)
-      if (!old.is_object() || !old.contains(key) || old[key] != manifest[key])
-        throw InputError(folder.string(), -1,
-                         "holds another sweep (its " + key + " differs: " + manifest_name + "); choose another --out");
+    check_manifest(folder, manifest_name, manifest, same);
   }
   fs::create_directories(folder / "logs");
-  auto lock = std::make_unique<SweepLock>(folder);
+  auto lock = std::make_unique<SweepLock>(folder, ".demcrete-sweep.lock", "another sweep is running in this folder; choose another --out");
   write_text_atomically((folder / manifest_name).string(), manifest.dump(2) + "\n");
   return lock;
+}
+
+void check_sweep_folder(const fs::path& folder, const char* manifest_name, const json& manifest,
+                        const std::vector<std::string>& same) {
+  std::error_code ec;
+  if (!fs::exists(folder / manifest_name, ec))
+    throw InputError(folder.string(), -1,
+                     std::string("holds no prepared sweep (no ") + manifest_name +
+                         "): prepare it first with the same command and --prepare");
+  check_manifest(folder, manifest_name, manifest, same);
 }
 
 PointState point_state(const fs::path& dir) {

@@ -13,11 +13,14 @@
 
 namespace demcrete::app {
 
-// The folder of a sweep, held by a lock file with the holder's pid: a lock whose
-// process is gone (a killed sweep) is taken over, a live one refuses the sweep.
+// A lock file holding its holder's pid and host: `.demcrete-sweep.lock` for a
+// sweep's folder, `.demcrete-point-NAME.lock` for one point while it runs. A lock
+// whose process is gone (killed) is taken over; a live one, or one held on
+// another host (whose processes cannot be seen from here), is an InputError
+// "WHAT: held by pid P (FILE)" that names its holder and the file.
 class SweepLock {
  public:
-  explicit SweepLock(const std::filesystem::path& folder);
+  SweepLock(const std::filesystem::path& folder, const std::string& name, const std::string& what);
   SweepLock(const SweepLock&) = delete;
   SweepLock& operator=(const SweepLock&) = delete;
   ~SweepLock();
@@ -26,12 +29,22 @@ class SweepLock {
   std::filesystem::path path_;
 };
 
+// The lock of one point of a sweep, taken while it runs (by a whole sweep or by
+// `demcrete sweep --point`, as a job array's task does).
+std::unique_ptr<SweepLock> lock_point(const std::filesystem::path& folder, const std::string& point);
+
 // Creates `folder` (with logs/) or checks that it holds the same sweep: its
 // manifest file `manifest_name` must agree with `manifest` on every key of
 // `same`; a non-empty folder without one, or with another, is an InputError.
 // Then takes the lock and writes the manifest.
 std::unique_ptr<SweepLock> claim_sweep_folder(const std::filesystem::path& folder, const char* manifest_name,
                              const nlohmann::json& manifest, const std::vector<std::string>& same);
+
+// Checks, without writing anything, that `folder` holds the sweep of `manifest`
+// (as claim_sweep_folder does); a folder without its manifest is an InputError
+// that says to prepare it first.
+void check_sweep_folder(const std::filesystem::path& folder, const char* manifest_name, const nlohmann::json& manifest,
+                        const std::vector<std::string>& same);
 
 // What a point's folder holds when the sweep reaches it.
 enum class PointState { kNew, kDone, kResumable, kStale };
