@@ -149,7 +149,9 @@ int sweep(const SweepOptions& o) {
         if (state == PointState::kDone) continue;
         const std::vector<std::string> args =
             point_command(dir, state, o.scenario, o.sets, points[k].sets, threads);
-        running.push_back({spawn_point(args, folder / "logs" / (points[k].name + ".log")), k, std::move(point_lock)});
+        const pid_t pid = spawn_point(args, folder / "logs" / (points[k].name + ".log"));
+        point_lock->hand_to(pid);
+        running.push_back({pid, k, std::move(point_lock)});
         if (!o.quiet) std::printf("  %s: %s\n", points[k].name.c_str(), state == PointState::kResumable ? "continued" : "started");
         std::fflush(stdout);
       }

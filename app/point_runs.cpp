@@ -42,6 +42,17 @@ void set_aside(const fs::path& dir) {
   }
 }
 
+// Whether process `pid` of this host is running: it exists and is not a zombie
+// (an orphan that has ended but that no process has reaped yet).
+bool running_process(long pid) {
+  if (pid <= 0 || ::kill(static_cast<pid_t>(pid), 0) != 0) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;  // no /proc: as kill says
+  const std::size_t close = line.rfind(')');
+  return close == std::string::npos || close + 2 >= line.size() || line[close + 2] != 'Z';
+}
+
 std::string host_name() {
   char name[256] = {};
   if (::gethostname(name, sizeof name - 1) != 0) return "unknown-host";
@@ -87,12 +98,18 @@ SweepLock::SweepLock(const fs::path& folder, const std::string& name, const std:
       throw InputError(folder.string(), -1,
                        what + ": held by pid " + std::to_string(pid) + " on " + holder_host + " (" + name +
                            "; if that process is gone, remove the file)");
-    if (pid > 0 && pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) == 0)
+    if (pid != ::getpid() && running_process(pid))
       throw InputError(folder.string(), -1, what + ": held by pid " + std::to_string(pid) + " (" + name + ")");
     std::error_code ec;
     fs::remove(path_, ec);  // left by a process that was killed
   }
   throw InputError(folder.string(), -1, "cannot take the lock file " + name);
+}
+
+void SweepLock::hand_to(pid_t pid) {
+  // Written whole to a temporary, then renamed over the lock: a reader sees the
+  // old holder or the new one.
+  write_text_atomically(path_.string(), std::to_string(pid) + " " + host_name() + "\n");
 }
 
 SweepLock::~SweepLock() {

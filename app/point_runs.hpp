@@ -25,6 +25,11 @@ class SweepLock {
   SweepLock& operator=(const SweepLock&) = delete;
   ~SweepLock();
 
+  // Names `pid` (this host) as the holder: a point's lock names the run that
+  // works in the point's folder, so that a sweep killed while it runs (SIGKILL:
+  // the run goes on) does not give the point to another process.
+  void hand_to(pid_t pid);
+
  private:
   std::filesystem::path path_;
 };
