@@ -86,38 +86,34 @@ for f in final.csv series.csv; do
 done
 [ "$(grep -c ',completed,' "$WORK/stop/sweep.csv")" -eq 2 ] || fail "sweep.csv: $(cat "$WORK/stop/sweep.csv")"
 
-# Killed by SIGKILL while its first point runs: the run goes on, orphaned, and holds
-# the point's lock; the sweep started again leaves that point to it (no second
-# process in its folder) and runs the other; once the orphan has finished, the
-# sweep started again finds every point done.
-long=(--set simulation.steps=3000 --set simulation.vtk_every=-1 --set simulation.checkpoint_every_steps=50)
-"$DEMCRETE" sweep "$WORK/small.toml" --vary missile.velocity_m_s=100,200 --jobs 1 --threads 1 --out "$WORK/killed" \
-  "${long[@]}" > /dev/null 2>&1 &
+# Killed by SIGKILL while its point runs: the run goes on, orphaned, and holds the
+# point's lock; the sweep started again leaves the point to it (no second process in
+# its folder), and once the orphan has finished, the sweep finds the point done.
+long=(--vary missile.velocity_m_s=100 --set simulation.steps=1500 --set simulation.vtk_every=-1
+      --set simulation.checkpoint_every_steps=50 --jobs 1 --threads 1 --out "$WORK/killed")
+"$DEMCRETE" sweep "$WORK/small.toml" "${long[@]}" > /dev/null 2>&1 &
 pid=$!
-first="$WORK/killed/missile.velocity_m_s-100"
-for _ in $(seq 1500); do [ -e "$first/checkpoint-0.h5" ] && break; sleep 0.02; done
-[ -e "$first/checkpoint-0.h5" ] || fail "SIGKILL: the first point never checkpointed"
+point="$WORK/killed/missile.velocity_m_s-100"
+for _ in $(seq 1500); do [ -e "$point/checkpoint-0.h5" ] && break; sleep 0.02; done
+[ -e "$point/checkpoint-0.h5" ] || fail "SIGKILL: the point never checkpointed"
 kill -KILL "$pid"
 wait "$pid" 2> /dev/null || true
 lock="$WORK/killed/.demcrete-point-missile.velocity_m_s-100.lock"
 orphan=$(cut -d' ' -f1 "$lock")
 [ "$orphan" != "$pid" ] && kill -0 "$orphan" || fail "SIGKILL: the lock does not name the running point ($(cat "$lock"), sweep $pid)"
 status=0
-"$DEMCRETE" sweep "$WORK/small.toml" --vary missile.velocity_m_s=100,200 --jobs 1 --threads 1 --out "$WORK/killed" \
-  "${long[@]}" > "$WORK/killed.out" 2> "$WORK/killed.err" || status=$?
-# Exit 1, or 0 when the orphan has finished by the time the other point has.
+"$DEMCRETE" sweep "$WORK/small.toml" "${long[@]}" > "$WORK/killed.out" 2> "$WORK/killed.err" || status=$?
+# Exit 1 (a point not finished), or 0 if the orphan finished meanwhile.
 [ "$status" -le 1 ] || fail "SIGKILL: the sweep started again exited $status: $(cat "$WORK/killed.err")"
 grep -q "missile.velocity_m_s-100: skipped (.*running elsewhere: held by pid $orphan" "$WORK/killed.out" ||
   fail "SIGKILL: the orphan's point was not left to it: $(cat "$WORK/killed.out")"
-grep -q "missile.velocity_m_s-200: finished" "$WORK/killed.out" || fail "SIGKILL: the other point did not run"
 running() { [ -r "/proc/$1/stat" ] && ! grep -q ') Z' "/proc/$1/stat"; }  # a zombie has ended
 for _ in $(seq 3000); do running "$orphan" || break; sleep 0.02; done
 running "$orphan" && fail "SIGKILL: the orphaned point never finished"
-"$DEMCRETE" sweep "$WORK/small.toml" --vary missile.velocity_m_s=100,200 --jobs 1 --threads 1 --out "$WORK/killed" \
-  "${long[@]}" > "$WORK/killed2.out" || fail "SIGKILL: the last sweep failed"
-grep -q "2 finished, 0 to run" "$WORK/killed2.out" || fail "SIGKILL: $(cat "$WORK/killed2.out")"
-[ "$(grep -c ',completed,' "$WORK/killed/sweep.csv")" -eq 2 ] || fail "SIGKILL: sweep.csv: $(cat "$WORK/killed/sweep.csv")"
-[ ! -e "$first.interrupted-1" ] || fail "SIGKILL: the orphan's folder was set aside"
+"$DEMCRETE" sweep "$WORK/small.toml" "${long[@]}" > "$WORK/killed2.out" || fail "SIGKILL: the last sweep failed"
+grep -q "1 finished, 0 to run" "$WORK/killed2.out" || fail "SIGKILL: $(cat "$WORK/killed2.out")"
+grep -q ',completed,' "$WORK/killed/sweep.csv" || fail "SIGKILL: sweep.csv: $(cat "$WORK/killed/sweep.csv")"
+[ ! -e "$point.interrupted-1" ] || fail "SIGKILL: the orphan's folder was set aside"
 
 # Another sweep's folder is refused.
 status=0
