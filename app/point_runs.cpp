@@ -117,8 +117,23 @@ SweepLock::~SweepLock() {
   fs::remove(path_, ec);
 }
 
+namespace {
+
+std::string point_lock_name(const std::string& point) { return ".demcrete-point-" + point + ".lock"; }
+
+}  // namespace
+
 std::unique_ptr<SweepLock> lock_point(const fs::path& folder, const std::string& point) {
-  return std::make_unique<SweepLock>(folder, ".demcrete-point-" + point + ".lock", "point " + point + " is running elsewhere");
+  return std::make_unique<SweepLock>(folder, point_lock_name(point), "point " + point + " is running elsewhere");
+}
+
+bool point_held(const fs::path& folder, const std::string& point) {
+  std::ifstream lock(folder / point_lock_name(point));
+  long pid = 0;
+  std::string host;
+  if (!(lock >> pid)) return false;
+  lock >> host;
+  return (!host.empty() && host != host_name()) || (pid != ::getpid() && running_process(pid));
 }
 
 std::unique_ptr<SweepLock> claim_sweep_folder(const fs::path& folder, const char* manifest_name, const json& manifest,

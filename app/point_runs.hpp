@@ -38,6 +38,10 @@ class SweepLock {
 // `demcrete sweep --point`, as a job array's task does).
 std::unique_ptr<SweepLock> lock_point(const std::filesystem::path& folder, const std::string& point);
 
+// Whether the point's lock is held by a process that runs (on this host, or any
+// holder on another host): the point is being run elsewhere.
+bool point_held(const std::filesystem::path& folder, const std::string& point);
+
 // Creates `folder` (with logs/) or checks that it holds the same sweep: its
 // manifest file `manifest_name` must agree with `manifest` on every key of
 // `same`; a non-empty folder without one, or with another, is an InputError.

@@ -1,11 +1,14 @@
 #include "sweep_points.hpp"
 
+#include "point_runs.hpp"
+
 #include <nlohmann/json.hpp>
 #include <set>
 
 #include "core/error.hpp"
 #include "io/input_bounds.hpp"
 #include "io/input_file.hpp"
+#include "point_runs.hpp"
 
 namespace demcrete::app {
 
@@ -146,7 +149,10 @@ SweepTable collect_sweep(const fs::path& folder, const std::vector<VariedKey>& v
       table.csv += v;
       table.csv += ',';
     }
-    table.csv += completed ? "completed" : s.is_object() ? "stopped" : "missing";
+    table.csv += completed                     ? "completed"
+                 : point_held(folder, p.name) ? "running"
+                 : s.is_object()              ? "stopped"
+                                              : "missing";
     for (const char* c : kColumns) {
       table.csv += ',';
       table.csv += csv_field(s.is_object() && s.contains(c) ? s[c] : json());

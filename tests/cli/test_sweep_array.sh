@@ -77,10 +77,18 @@ sweep --collect --quiet || fail "--collect failed"
 [ "$(grep -c ',completed,' "$WORK/array/sweep.csv")" -eq 2 ] || fail "sweep.csv: $(cat "$WORK/array/sweep.csv")"
 [ "$(stat -c %Y.%s "$WORK/array/missile.velocity_m_s-100/summary.json")" = "$stamp" ] || fail "--collect ran a point"
 
-# A collection with a point not run: its row says so, exit 1.
+# A collection with a point not run: its row says so (running while a process holds
+# its lock), exit 1.
 "$DEMCRETE" sweep "$WORK/small.toml" "${grid[@]}" "${common[@]}" --out "$WORK/half" --prepare > /dev/null
 "$DEMCRETE" sweep "$WORK/small.toml" "${grid[@]}" "${common[@]}" --out "$WORK/half" --point 1 --quiet ||
   fail "half: --point 1 failed"
+sleep 60 &
+holder=$!
+echo "$holder $(hostname)" > "$WORK/half/.demcrete-point-missile.velocity_m_s-200.lock"
+"$DEMCRETE" sweep "$WORK/small.toml" "${grid[@]}" "${common[@]}" --out "$WORK/half" --collect --quiet 2> /dev/null || true
+grep -q "^200,running," "$WORK/half/sweep.csv" || fail "a point held by a live process: $(cat "$WORK/half/sweep.csv")"
+kill "$holder"
+wait "$holder" 2> /dev/null || true
 status=0
 "$DEMCRETE" sweep "$WORK/small.toml" "${grid[@]}" "${common[@]}" --out "$WORK/half" --collect --quiet 2> "$WORK/half.err" ||
   status=$?
