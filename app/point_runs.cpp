@@ -59,6 +59,20 @@ std::string host_name() {
   return name;
 }
 
+// A lock file's holder: "PID HOST" (a lock written by an older demcrete has no host).
+struct LockHolder {
+  long pid = 0;
+  std::string host;  // empty when the file has none, or is gone
+};
+
+LockHolder read_lock(const fs::path& path) {
+  LockHolder h;
+  std::ifstream(path) >> h.pid >> h.host;
+  return h;
+}
+
+std::string point_lock_name(const std::string& point) { return ".demcrete-point-" + point + ".lock"; }
+
 // Whether the non-empty `folder` holds the sweep of `manifest` (every key of `same`).
 void check_manifest(const fs::path& folder, const char* manifest_name, const json& manifest,
                     const std::vector<std::string>& same) {
@@ -90,16 +104,13 @@ SweepLock::SweepLock(const fs::path& folder, const std::string& name, const std:
     }
     if (errno != EEXIST)
       throw InputError(folder.string(), -1, "cannot create the lock file " + name + ": " + std::strerror(errno));
-    long pid = 0;
-    std::string holder_host;
-    std::ifstream(path_) >> pid >> holder_host;
-    if (holder_host.empty()) holder_host = host;  // a lock written before the host was recorded
-    if (holder_host != host)
+    const LockHolder holder = read_lock(path_);
+    if (!holder.host.empty() && holder.host != host)
       throw InputError(folder.string(), -1,
-                       what + ": held by pid " + std::to_string(pid) + " on " + holder_host + " (" + name +
+                       what + ": held by pid " + std::to_string(holder.pid) + " on " + holder.host + " (" + name +
                            "; if that process is gone, remove the file)");
-    if (pid != ::getpid() && running_process(pid))
-      throw InputError(folder.string(), -1, what + ": held by pid " + std::to_string(pid) + " (" + name + ")");
+    if (holder.pid != ::getpid() && running_process(holder.pid))
+      throw InputError(folder.string(), -1, what + ": held by pid " + std::to_string(holder.pid) + " (" + name + ")");
     std::error_code ec;
     fs::remove(path_, ec);  // left by a process that was killed
   }
@@ -117,23 +128,14 @@ SweepLock::~SweepLock() {
   fs::remove(path_, ec);
 }
 
-namespace {
-
-std::string point_lock_name(const std::string& point) { return ".demcrete-point-" + point + ".lock"; }
-
-}  // namespace
-
 std::unique_ptr<SweepLock> lock_point(const fs::path& folder, const std::string& point) {
   return std::make_unique<SweepLock>(folder, point_lock_name(point), "point " + point + " is running elsewhere");
 }
 
 bool point_held(const fs::path& folder, const std::string& point) {
-  std::ifstream lock(folder / point_lock_name(point));
-  long pid = 0;
-  std::string host;
-  if (!(lock >> pid)) return false;
-  lock >> host;
-  return (!host.empty() && host != host_name()) || (pid != ::getpid() && running_process(pid));
+  const LockHolder holder = read_lock(folder / point_lock_name(point));
+  if (holder.pid <= 0) return false;
+  return (!holder.host.empty() && holder.host != host_name()) || (holder.pid != ::getpid() && running_process(holder.pid));
 }
 
 std::unique_ptr<SweepLock> claim_sweep_folder(const fs::path& folder, const char* manifest_name, const json& manifest,
