@@ -51,6 +51,15 @@ kill -TERM "$pid" || fail "hydrostatic: the run ended before the signal"
 status=0
 wait "$pid" || status=$?
 [ "$status" -eq 143 ] || fail "hydrostatic: exit status $status after SIGTERM"
+# Its state keeps the names of format 1 (a rename needs kCheckpointFormat raised).
+if /usr/bin/python3 -c "import h5py" 2> /dev/null; then
+  /usr/bin/python3 - "$WORK/cube/checkpoint-0.h5" <<'PY' || fail "hydrostatic: the scenario state's names are not those of format 1"
+import sys, h5py
+with h5py.File(sys.argv[1], "r") as f:
+    names = sorted(f["scenario_state/names"][()].decode().split())
+assert names == ["curve_strain", "curve_stress", "phase"], names
+PY
+fi
 "$DEMCRETE" run --restart "$WORK/cube" --threads 2 --quiet > /dev/null || fail "hydrostatic: restart failed"
 for f in final.csv series.csv; do cmp "$WORK/cube-ref/$f" "$WORK/cube/$f" || fail "hydrostatic: $f differs"; done
 /usr/bin/python3 - "$WORK/cube-ref/summary.json" "$WORK/cube/summary.json" <<'PY' || fail "hydrostatic: summary.json differs"
