@@ -41,14 +41,14 @@ status=0
 # A point held by a live process on this host, or by one on another host: refused.
 sleep 60 &
 holder=$!
-echo "$holder $(hostname)" > "$WORK/array/.demcrete-point-missile.velocity_m_s-200.lock"
+echo "$holder $HOSTNAME" > "$WORK/array/.demcrete-point-missile.velocity_m_s-200.lock"
 refused "point missile.velocity_m_s-200 is running elsewhere: held by pid $holder " --point 2
 echo "12345 another-host" > "$WORK/array/.demcrete-point-missile.velocity_m_s-200.lock"
 refused "held by pid 12345 on another-host .*remove the file" --point 2
 kill "$holder"
 wait "$holder" 2> /dev/null || true
 # A lock left by a process that is gone is taken over.
-echo "$holder $(hostname)" > "$WORK/array/.demcrete-point-missile.velocity_m_s-200.lock"
+echo "$holder $HOSTNAME" > "$WORK/array/.demcrete-point-missile.velocity_m_s-200.lock"
 
 # The two tasks at once.
 sweep --point 2 --threads 1 --quiet > "$WORK/p2.out" 2>&1 &
@@ -84,7 +84,7 @@ sweep --collect --quiet || fail "--collect failed"
   fail "half: --point 1 failed"
 sleep 60 &
 holder=$!
-echo "$holder $(hostname)" > "$WORK/half/.demcrete-point-missile.velocity_m_s-200.lock"
+echo "$holder $HOSTNAME" > "$WORK/half/.demcrete-point-missile.velocity_m_s-200.lock"
 "$DEMCRETE" sweep "$WORK/small.toml" "${grid[@]}" "${common[@]}" --out "$WORK/half" --collect --quiet 2> /dev/null || true
 grep -q "^200,running," "$WORK/half/sweep.csv" || fail "a point held by a live process: $(cat "$WORK/half/sweep.csv")"
 kill "$holder"
