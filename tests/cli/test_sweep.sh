@@ -86,6 +86,23 @@ for f in final.csv series.csv; do
 done
 [ "$(grep -c ',completed,' "$WORK/stop/sweep.csv")" -eq 2 ] || fail "sweep.csv: $(cat "$WORK/stop/sweep.csv")"
 
+# Stopped by SIGTERM while its first point runs, with another still to run: the
+# sweep passes the signal on, starts no other point and returns (143) once the
+# running one has checkpointed.
+"$DEMCRETE" sweep "$WORK/small.toml" --vary missile.velocity_m_s=100,200 --jobs 1 --threads 1 --out "$WORK/early" \
+  --set simulation.steps=1500 --set simulation.vtk_every=-1 --set simulation.checkpoint_every_steps=50 \
+  > /dev/null 2> "$WORK/early.err" &
+pid=$!
+for _ in $(seq 1500); do [ -e "$WORK/early/missile.velocity_m_s-100/checkpoint-0.h5" ] && break; sleep 0.02; done
+kill -TERM "$pid" || fail "early SIGTERM: the sweep ended before the signal"
+for _ in $(seq 3000); do kill -0 "$pid" 2> /dev/null || break; sleep 0.02; done
+if kill -0 "$pid" 2> /dev/null; then kill -KILL "$pid"; fail "early SIGTERM: the sweep did not return within 60 s"; fi
+status=0
+wait "$pid" || status=$?
+[ "$status" -eq 143 ] || fail "early SIGTERM: exit status $status, expected 143 ($(cat "$WORK/early.err"))"
+[ ! -e "$WORK/early/missile.velocity_m_s-200" ] || fail "early SIGTERM: the second point was started"
+grep -q "^100,stopped," "$WORK/early/sweep.csv" || fail "early SIGTERM: sweep.csv: $(cat "$WORK/early/sweep.csv")"
+
 # Killed by SIGKILL while its point runs: the run goes on, orphaned, and holds the
 # point's lock; the sweep started again leaves the point to it (no second process in
 # its folder), and once the orphan has finished, the sweep finds the point done.
