@@ -120,7 +120,7 @@ int sweep(const SweepOptions& o) {
 
     install_interrupt_handlers();
     std::vector<Child> running;
-    std::vector<std::string> elsewhere;  // points held by another process
+    bool left_elsewhere = false;  // a point was held by another process
     int failed = 0;
     std::size_t next = 0;
     int forwarded = 0;
@@ -142,7 +142,7 @@ int sweep(const SweepOptions& o) {
         } catch (const InputError& e) {
           if (o.point != 0) throw;
           if (!o.quiet) std::printf("  %s: skipped (%s)\n", points[k].name.c_str(), e.what());
-          elsewhere.push_back(points[k].name);
+          left_elsewhere = true;
           continue;
         }
         const PointState state = point_state(dir);
@@ -203,7 +203,7 @@ int sweep(const SweepOptions& o) {
       const std::size_t left = points.size() - table.completed;
       std::fprintf(stderr, "demcrete: %zu point%s not finished (logs in %s%s)\n", left, left == 1 ? "" : "s",
                    (folder / "logs").c_str(),
-                   elsewhere.empty() ? "" : "; some are running in another process");
+                   left_elsewhere ? "; some are running in another process" : "");
       return 1;
     }
     return 0;
