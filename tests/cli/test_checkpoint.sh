@@ -18,9 +18,7 @@ stop_and_restart() {  # signal expected_status threads_before threads_after
   "$DEMCRETE" run "$WORK/block.toml" --out "$dir" --threads "$3" > "$dir.out" 2> "$dir.err" &
   local pid=$!
   # After the first checkpoint, at a moment that varies from run to run.
-  for _ in $(seq 200); do [ -e "$dir/checkpoint-0.h5" ] && break; sleep 0.02; done
-  sleep "0.$((RANDOM % 5))"
-  kill "-$1" "$pid"
+  signal_mid_run "$1" "$pid" "$dir" "$WORK/ref/series.csv"
   local status=0
   wait "$pid" || status=$?
   [ "$status" -eq "$2" ] || fail "SIG$1: exit status $status, expected $2 ($(cat "$dir.err"))"
@@ -45,9 +43,7 @@ cube=(--set specimen.edge_m=0.04 --set specimen.max_mean_stress_pa=50e6 --set pa
   fail "hydrostatic reference run"
 "$DEMCRETE" run "$SRC/examples/hydrostatic.toml" --out "$WORK/cube" --threads 1 --quiet "${cube[@]}" > /dev/null 2>&1 &
 pid=$!
-for _ in $(seq 500); do [ -e "$WORK/cube/checkpoint-0.h5" ] && break; sleep 0.02; done
-sleep "0.$((RANDOM % 10))"
-kill -TERM "$pid" || fail "hydrostatic: the run ended before the signal"
+signal_mid_run TERM "$pid" "$WORK/cube" "$WORK/cube-ref/series.csv"
 status=0
 wait "$pid" || status=$?
 [ "$status" -eq 143 ] || fail "hydrostatic: exit status $status after SIGTERM"

@@ -43,10 +43,7 @@ stop_and_restart() {  # signal threads_before threads_after
   local dir="$WORK/$1"
   "$DEMCRETE" run "$WORK/small.toml" --out "$dir" --threads "$2" --quiet > /dev/null 2> "$dir.err" &
   local pid=$!
-  for _ in $(seq 1500); do [ -e "$dir/checkpoint-0.h5" ] && break; sleep 0.02; done
-  [ -e "$dir/checkpoint-0.h5" ] || fail "SIG$1: no checkpoint written"
-  sleep "0.$((RANDOM % 3))$((RANDOM % 10))"  # 0 to 0.29 s: the run lasts about 2 s on an idle 2-core machine
-  kill "-$1" "$pid" || fail "SIG$1: the run ended before the signal"
+  signal_mid_run "$1" "$pid" "$dir" "$WORK/ref/series.csv"
   wait "$pid" || true
   [ "$1" = TERM ] && check_names "$dir/checkpoint-0.h5"
   "$DEMCRETE" run --restart "$dir" --threads "$3" --quiet > /dev/null || fail "SIG$1: restart failed"
