@@ -48,11 +48,12 @@ std::vector<std::string> split(const std::string& s, char sep) {
 
 // The figures of a point's summary.json in sweep.csv, units in the names as there.
 const char* const kColumns[] = {
-    "max_penetration_m",      "final_penetration_m", "perforated",          "residual_velocity_m_s",
-    "missile_final_velocity_m_s", "slab_mass_kg",    "hardening_fraction_max", "tension_fraction_max",
-    "broken_fraction",        "scabbed_mass_kg",     "spalled_mass_kg",     "peak_stress_pa",
-    "young_modulus_pa",       "poisson_ratio",       "tensile_strength_pa", "stop_reason",
-    "simulated_time_s",       "steps",               "threads",             "wall_s"};
+    "max_penetration_m",     "final_penetration_m",        "perforated",           "outcome",
+    "residual_velocity_m_s", "missile_final_velocity_m_s", "slab_mass_kg",         "hardening_fraction_max",
+    "tension_fraction_max",  "broken_fraction",            "scabbed_mass_kg",      "spalled_mass_kg",
+    "peak_stress_pa",        "young_modulus_pa",           "poisson_ratio",        "tensile_strength_pa",
+    "stop_reason",           "simulated_time_s",           "steps",                "threads",
+    "wall_s"};
 
 std::string csv_field(const json& v) {
   if (v.is_null()) return "";

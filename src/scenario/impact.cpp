@@ -338,6 +338,12 @@ class ImpactRun : public PreparedRun {
     j["max_penetration_m"] = max_penetration_;
     j["time_of_max_penetration_s"] = time_of_max_penetration_;
     j["perforated"] = perforated;
+    // What the run shows of the perforation: "undecided" when it ended (at its
+    // duration) with the missile not through and still moving in, faster than
+    // the rest threshold of the early stop: run longer, it may yet perforate.
+    j["outcome"] = perforated                                                   ? "perforated"
+                   : v_end > kRestFraction * sim_.params.missile.velocity_m_s ? "undecided"
+                                                                              : "not_perforated";
     j["residual_velocity_m_s"] = perforated ? std::max(0.0, v_end) : 0.0;
     j["missile_final_velocity_m_s"] = v_end;
     j["final_penetration_m"] = penetration();

@@ -44,6 +44,10 @@ check(s["max_penetration_m"] > 0.0, "no penetration")
 # Kinematic bound: the nose cannot travel more than v0 t_end (60 mm) < the thickness (100 mm).
 check(s["max_penetration_m"] <= v0 * t[-1] - standoff + 1e-9, "penetration beyond v0 t")
 check(s["perforated"] is False, "perforated although v0 t is less than the thickness")
+# Not through, and still moving in faster than the rest threshold (1 % of v0) when
+# the run ended, or not: a longer run may yet perforate, or cannot.
+expected = "undecided" if v[-1] > 0.01 * v0 else "not_perforated"
+check(s["outcome"] == expected, f"outcome {s['outcome']}, expected {expected} (final velocity {v[-1]} m/s)")
 check(s["slab"]["max_concrete_steel_overlap_ratio"] <= 1e-3 + 1e-12, "concrete overlapping a bar")
 check(s["slab"]["n_rebar_des"] == 4 * 6 * 36, "rebar DEs")
 # SPEC 1: the slab weighs what the real one does: the concrete's bulk density
