@@ -120,8 +120,11 @@ def draw_empirical(ax, rows, x_key, scale):
 def still_moving_in(row):
     """The run reached its end (no stop rule fired) with the missile still moving into
     the slab faster than the rest threshold (1 % of V0): its maximum penetration is a
-    lower bound."""
+    lower bound: summary.json's outcome "undecided" (the same rule, for summaries
+    written before it)."""
     s = row["summary"]
+    if "outcome" in s:
+        return bool(s.get("completed")) and s["outcome"] == "undecided"
     v0 = s.get("missile", {}).get("velocity_m_s")
     v = s.get("missile_final_velocity_m_s")
     return (s.get("completed") and not s.get("perforated") and not s.get("stop_reason")
