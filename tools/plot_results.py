@@ -9,6 +9,7 @@ OUT/vtk/particles.pvd, and writes PNGs into OUT/plots/:
   link_states.png                     when series.csv has the link fractions
   stress_strain.png, lateral_strain.png            uniaxial, tension (signs of the loading)
   mean_stress_volumetric_strain.png                hydrostatic
+  stress_axial_strain.png                          oedometric (with the links broken)
   penetration.png, missile_velocity.png, missile_force.png   impact
   link_fractions.png                  impact, with the link fractions
   section_links_<tag>.png             impact, one per OUT/sections/links_<tag>.csv

@@ -377,7 +377,7 @@ void check_particle_count(const Loading& state) {
     keys.insert(keys.end(), {"specimen.diameter_m", "specimen.height_m"});
     const double radius = 0.5 * p.specimen.diameter_m;
     refuse(keys, packed(pi * radius * radius * p.specimen.height_m), "the cylinder");
-  } else if (type == "hydrostatic") {
+  } else if (type == "hydrostatic" || type == "oedometric") {
     std::vector<std::string> keys = packing_keys;
     keys.push_back("specimen.edge_m");
     refuse(keys, packed(std::pow(p.specimen.edge_m, 3)), "the cube");

@@ -72,6 +72,8 @@ std::unique_ptr<PreparedRun> prepare_free(const Scenario& scenario);
 // simulation.type = "uniaxial" / "hydrostatic": the calibration tests (SPEC 5).
 std::unique_ptr<PreparedRun> prepare_uniaxial(const Scenario& scenario);
 std::unique_ptr<PreparedRun> prepare_hydrostatic(const Scenario& scenario);
+// simulation.type = "oedometric": the hydrostatic cube with its lateral faces held.
+std::unique_ptr<PreparedRun> prepare_oedometric(const Scenario& scenario);
 // simulation.type = "tension": direct tension of the uniaxial cylinder through its
 // clamped end layers (the tensile strength of the local law's concrete).
 std::unique_ptr<PreparedRun> prepare_tension(const Scenario& scenario);

@@ -314,10 +314,12 @@ class UniaxialRun : public PreparedRun {
 // strain rate (an isotropic strain path, the equivalent of servo-controlled walls
 // for an isotropic specimen: the three wall stresses are reported to show it stays
 // hydrostatic), reversed when the mean stress reaches the target, until it is
-// back to zero.
+// back to zero. Oedometric compression (uniaxial strain, the path of the concrete
+// under a flat nose): the same cube with its four lateral faces held and only the
+// two z faces moving, at the strain rate along z.
 class HydrostaticRun : public PreparedRun {
  public:
-  explicit HydrostaticRun(const Scenario& scenario) {
+  HydrostaticRun(const Scenario& scenario, bool oedometric) : oedometric_(oedometric) {
     sim_.params = scenario.params;
     sim_.params.simulation.cohesive = true;
     const double a = sim_.params.specimen.edge_m;
@@ -338,7 +340,8 @@ class HydrostaticRun : public PreparedRun {
 
   void set_wall_speed(double sign) {
     const double speed = 0.5 * sim_.params.specimen.strain_rate_s * edge0_ * sign;
-    for (Wall& w : sim_.walls) w.velocity = w.normal * speed;  // inwards when loading
+    for (std::size_t k = 0; k < sim_.walls.size(); ++k)  // inwards when loading; lateral faces held if oedometric
+      sim_.walls[k].velocity = oedometric_ && k < 4 ? Vec3::Zero() : Vec3(sim_.walls[k].normal * speed);
   }
   double length(int d) const { return sim_.walls[2 * d + 1].point[d] - sim_.walls[2 * d].point[d]; }
   double wall_stress(int d) const {
@@ -347,6 +350,11 @@ class HydrostaticRun : public PreparedRun {
   }
   double mean_stress() const { return (wall_stress(0) + wall_stress(1) + wall_stress(2)) / 3.0; }
   double volumetric_strain() const { return 1.0 - length(0) * length(1) * length(2) / (edge0_ * edge0_ * edge0_); }
+  // What the loading curve and its tangent moduli follow: the mean stress
+  // (hydrostatic) or the axial stress (oedometric), against the volumetric strain
+  // (which is the axial strain when the lateral faces are held).
+  double curve_stress() const { return oedometric_ ? wall_stress(2) : mean_stress(); }
+  const char* name() const { return oedometric_ ? "oedometric" : "hydrostatic"; }
 
   Simulation& simulation() override { return sim_; }
 
@@ -374,16 +382,20 @@ class HydrostaticRun : public PreparedRun {
           max_stress_ = p;
           strain_at_max_ = ev;
           deviator_at_max_ = std::max({std::fabs(wall_stress(0) - p), std::fabs(wall_stress(1) - p), std::fabs(wall_stress(2) - p)});
+          if (oedometric_) axial_at_max_ = wall_stress(2), lateral_at_max_ = 0.5 * (wall_stress(0) + wall_stress(1));
         }
         curve_strain_.push_back(ev);
-        curve_stress_.push_back(p);
-        if (p >= s.params.specimen.max_mean_stress_pa || ev >= 3.0 * s.params.specimen.max_strain) {
+        curve_stress_.push_back(curve_stress());
+        // max_strain is per axis: three axes strained when hydrostatic, one when oedometric.
+        if (p >= s.params.specimen.max_mean_stress_pa || ev >= (oedometric_ ? 1.0 : 3.0) * s.params.specimen.max_strain) {
           unloading_ = true;
           set_wall_speed(-1.0);
         }
         return false;
       }
-      if (p <= 0.002 * max_stress_) {
+      // Unloaded: the mean stress (hydrostatic), or the axial stress (oedometric: the
+      // held lateral faces may keep a locked-in stress), under 0.2 % of its maximum.
+      if (oedometric_ ? wall_stress(2) <= 0.002 * axial_at_max_ : p <= 0.002 * max_stress_) {
         reason = "unloaded";
         permanent_ = ev;
         return true;
@@ -393,6 +405,7 @@ class HydrostaticRun : public PreparedRun {
     control.save_state = [this](std::map<std::string, std::vector<double>>& state) {
       state["curve_strain"] = curve_strain_, state["curve_stress"] = curve_stress_;
       state["phase"] = {unloading_ ? 1.0 : 0.0, max_stress_, strain_at_max_, permanent_, deviator_at_max_};
+      if (oedometric_) state["axial_lateral_at_max"] = {axial_at_max_, lateral_at_max_};
     };
     control.restore_state = [this, &settings](const std::map<std::string, std::vector<double>>& state) {
       curve_strain_ = state_values(state, "curve_strain", settings);
@@ -401,6 +414,11 @@ class HydrostaticRun : public PreparedRun {
       if (phase.size() != 5) throw CheckpointError(settings.restart_from, "damaged: scenario_state phase");
       unloading_ = phase[0] != 0.0;
       max_stress_ = phase[1], strain_at_max_ = phase[2], permanent_ = phase[3], deviator_at_max_ = phase[4];
+      if (oedometric_) {
+        const std::vector<double> at_max = state_values(state, "axial_lateral_at_max", settings);
+        if (at_max.size() != 2) throw CheckpointError(settings.restart_from, "damaged: scenario_state axial_lateral_at_max");
+        axial_at_max_ = at_max[0], lateral_at_max_ = at_max[1];
+      }
     };
     return control;
   }
@@ -409,16 +427,18 @@ class HydrostaticRun : public PreparedRun {
     // Not unloaded yet (the strain limit, or a run stopped early): what remains now.
     const double permanent = permanent_ < 0 ? volumetric_strain() : permanent_;
     write_final_csv((std::filesystem::path(out) / "final.csv").string(), sim_);
-    nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, "hydrostatic");
+    nlohmann::json j = standard_summary(sim_, loop, sim_.params.simulation.name, name());
     j["max_mean_stress_pa"] = max_stress_;
     j["volumetric_strain_at_max"] = strain_at_max_;
     j["permanent_volumetric_strain"] = permanent;
     j["deviatoric_stress_at_max_pa"] = deviator_at_max_;
-    // Tangent bulk moduli along the loading curve (dp/d eps_v over tenths of the
-    // stress range): elastic, softest (compaction), last (stiffening).
+    // Tangent moduli along the loading curve (over tenths of its stress range):
+    // elastic, softest (compaction), last (stiffening). Hydrostatic: the bulk
+    // modulus dp/d eps_v; oedometric: the constrained modulus d sigma_z / d eps_z.
+    const double top = oedometric_ ? axial_at_max_ : max_stress_;
     std::vector<double> moduli;
     for (int tenth = 0; tenth < 10; ++tenth) {
-      const double lo = max_stress_ * tenth / 10.0, hi = max_stress_ * (tenth + 1) / 10.0;
+      const double lo = top * tenth / 10.0, hi = top * (tenth + 1) / 10.0;
       double e_lo = -1, e_hi = -1;
       for (std::size_t k = 0; k < curve_stress_.size(); ++k) {
         if (e_lo < 0 && curve_stress_[k] >= lo) e_lo = curve_strain_[k];
@@ -426,12 +446,21 @@ class HydrostaticRun : public PreparedRun {
       }
       moduli.push_back(e_hi > e_lo && e_lo >= 0 ? (hi - lo) / (e_hi - e_lo) : 0.0);
     }
-    j["tangent_bulk_modulus_by_tenth_pa"] = moduli;
+    if (oedometric_) {
+      j["axial_stress_at_max_pa"] = axial_at_max_;
+      j["lateral_stress_at_max_pa"] = lateral_at_max_;
+      j["tangent_constrained_modulus_by_tenth_pa"] = moduli;
+    } else {
+      j["tangent_bulk_modulus_by_tenth_pa"] = moduli;
+    }
     j["packing"] = packing_report(packing_, sim_.params.packing);
     if (!settings().quiet) {
       std::fputs(performance_report(sim_, loop).c_str(), stdout);
-      std::printf("hydrostatic: max mean stress %.1f MPa at volumetric strain %.3f %%, permanent %.3f %%\n", max_stress_ / 1e6,
+      std::printf("%s: max mean stress %.1f MPa at volumetric strain %.3f %%, permanent %.3f %%\n", name(), max_stress_ / 1e6,
                   100 * strain_at_max_, 100 * permanent);
+      if (oedometric_)
+        std::printf("oedometric: axial stress %.1f MPa, lateral %.1f MPa at the maximum\n", axial_at_max_ / 1e6,
+                    lateral_at_max_ / 1e6);
     }
     return j;
   }
@@ -441,7 +470,9 @@ class HydrostaticRun : public PreparedRun {
   Packing packing_;
   double edge0_ = 0;
   bool unloading_ = false;
+  bool oedometric_ = false;
   double max_stress_ = 0, strain_at_max_ = 0, permanent_ = -1, deviator_at_max_ = 0;
+  double axial_at_max_ = 0, lateral_at_max_ = 0;  // oedometric: sigma_z and the mean of sigma_x, sigma_y
   std::vector<double> curve_strain_, curve_stress_;
 };
 
@@ -457,7 +488,10 @@ std::unique_ptr<PreparedRun> prepare_uniaxial(const Scenario& scenario) {
 }
 std::unique_ptr<PreparedRun> prepare_tension(const Scenario& scenario) { return std::make_unique<UniaxialRun>(scenario, true); }
 std::unique_ptr<PreparedRun> prepare_hydrostatic(const Scenario& scenario) {
-  return std::make_unique<HydrostaticRun>(scenario);
+  return std::make_unique<HydrostaticRun>(scenario, false);
+}
+std::unique_ptr<PreparedRun> prepare_oedometric(const Scenario& scenario) {
+  return std::make_unique<HydrostaticRun>(scenario, true);
 }
 
 }  // namespace demcrete

@@ -11,3 +11,4 @@ DEMCRETE_SCENARIO_TYPE(impact, prepare_impact, check_impact)           // scenar
 DEMCRETE_SCENARIO_TYPE(uniaxial, prepare_uniaxial, nullptr)            // scenario/specimens.cpp
 DEMCRETE_SCENARIO_TYPE(hydrostatic, prepare_hydrostatic, nullptr)      // scenario/specimens.cpp
 DEMCRETE_SCENARIO_TYPE(tension, prepare_tension, check_tension)        // scenario/specimens.cpp
+DEMCRETE_SCENARIO_TYPE(oedometric, prepare_oedometric, nullptr)        // scenario/specimens.cpp

@@ -112,6 +112,27 @@ def plot_hydrostatic(series, summary, name, path):
     save(fig, path)
 
 
+def plot_oedometric(series, summary, name, path):
+    ez, sx, sy, sz = need(series, "volumetric_strain", "stress_x_pa", "stress_y_pa", "stress_z_pa")
+    fig, ax = new_figure(f"{name}: oedometric compression (lateral faces held)")
+    ax.plot(ez * 100, sz * 1e-6, color="tab:red", lw=1.6, label="axial stress (z)")
+    ax.plot(ez * 100, 0.5 * (sx + sy) * 1e-6, color="tab:blue", lw=1.6, label="lateral stress (mean of x and y)")
+    ax.set_xlabel("axial strain (%, shortening +)")
+    ax.set_ylabel("stress (MPa, compression +)")
+    ax.legend(fontsize=9, loc="upper left")
+    if "broken_fraction" in series:
+        twin = ax.twinx()
+        twin.plot(ez * 100, series["broken_fraction"] * 100, color="0.3", lw=1.2, ls="--",
+                  label="links broken (% of the initial)")
+        if "broken_in_shear_fraction" in series:
+            twin.plot(ez * 100, series["broken_in_shear_fraction"] * 100, color="0.6", lw=1.2, ls=":",
+                      label="of them in shear")
+        twin.set_ylabel("links broken (%)")
+        twin.set_ylim(0, 100)
+        twin.legend(fontsize=9, loc="lower right")
+    save(fig, path)
+
+
 def plot_uniaxial(out, series, summary, name, plots_dir, made):
     """The plots of a uniaxial (compression) or tension run."""
     attempt(lambda p: plot_stress_strain(series, summary, name, p), plots_dir, "stress_strain.png", made)
@@ -122,3 +143,8 @@ def plot_hydrostatic_run(out, series, summary, name, plots_dir, made):
     """The plots of a hydrostatic run."""
     attempt(lambda p: plot_hydrostatic(series, summary, name, p), plots_dir,
             "mean_stress_volumetric_strain.png", made)
+
+
+def plot_oedometric_run(out, series, summary, name, plots_dir, made):
+    """The plots of an oedometric run."""
+    attempt(lambda p: plot_oedometric(series, summary, name, p), plots_dir, "stress_axial_strain.png", made)

@@ -8,7 +8,7 @@ import sys
 from .figures import attempt
 from .plot_common import LINK_COLUMNS, plot_damage_section, plot_energy, plot_link_states
 from .plot_impact import plot_impact
-from .plot_specimens import plot_hydrostatic_run, plot_uniaxial
+from .plot_specimens import plot_hydrostatic_run, plot_oedometric_run, plot_uniaxial
 from .readers import InputError, read_series, read_summary
 
 # The plots of each run type: a function (out, series, summary, name, plots_dir, made)
@@ -18,6 +18,7 @@ RUN_TYPE_PLOTS = {
     "uniaxial": plot_uniaxial,
     "tension": plot_uniaxial,
     "hydrostatic": plot_hydrostatic_run,
+    "oedometric": plot_oedometric_run,
     "impact": plot_impact,
 }
 
