@@ -256,7 +256,7 @@ TEST_F(ScenarioTest, OutOfRangeValuesAreRejectedAtTheirLine) {
   expect_input_error([&] { load("[simulation]\ntype = \"free\"\n[particles]\nfile = 3\n"); }, path, 4,
                      {"particles.file: expected a string"});
   expect_input_error([&] { load("[simulation]\ntype = \"impacts\"\n"); }, path, 2,
-                     {"simulation.type: expected one of \"free\", \"impact\", \"uniaxial\", \"hydrostatic\", \"tension\", got"});
+                     {"simulation.type: expected one of \"free\", \"impact\", \"uniaxial\", \"hydrostatic\", \"tension\", \"oedometric\", got"});
   expect_input_error([&] { load("[simulation]\ntype = \"impact\"\n[[walls]]\nnormal = [0, 0, 0]\n"); }, path, 4,
                      {"walls.0.normal: ", "not a direction", "not all zero"});
   expect_input_error([&] { load("[simulation]\ntype = \"impact\"\n[[walls]]\n[[walls]]\nfriction_deg = 90\n"); }, path,
