@@ -34,37 +34,45 @@ stop_and_restart() {  # signal expected_status threads_before threads_after
 stop_and_restart INT 130 1 2
 stop_and_restart TERM 143 2 1
 
-# A specimen (hydrostatic: its loading phase, its curve and maximum are the
-# scenario's own state): stopped by SIGTERM, restarted, the same bits and summary.
+# A specimen (hydrostatic, and oedometric with its lateral faces held: its loading
+# phase, its curve and maximum are the scenario's own state): stopped by SIGTERM,
+# restarted, the same bits and summary; its state keeps the names of format 1 (a
+# rename needs kCheckpointFormat raised).
 export DEMCRETE_CACHE="$WORK/cache"
 cube=(--set specimen.edge_m=0.04 --set specimen.max_mean_stress_pa=50e6 --set packing.r_min_m=0.0035
       --set packing.r_max_m=0.007 --set simulation.checkpoint_every_steps=100)
-"$DEMCRETE" run "$SRC/examples/hydrostatic.toml" --out "$WORK/cube-ref" --threads 2 --quiet "${cube[@]}" > /dev/null ||
-  fail "hydrostatic reference run"
-"$DEMCRETE" run "$SRC/examples/hydrostatic.toml" --out "$WORK/cube" --threads 1 --quiet "${cube[@]}" > /dev/null 2>&1 &
-pid=$!
-signal_mid_run TERM "$pid" "$WORK/cube" "$WORK/cube-ref/series.csv"
-status=0
-wait "$pid" || status=$?
-[ "$status" -eq 143 ] || fail "hydrostatic: exit status $status after SIGTERM"
-# Its state keeps the names of format 1 (a rename needs kCheckpointFormat raised).
-if /usr/bin/python3 -c "import h5py" 2> /dev/null; then
-  /usr/bin/python3 - "$WORK/cube/checkpoint-0.h5" <<'PY' || fail "hydrostatic: the scenario state's names are not those of format 1"
+specimen_restart() {  # example name "state names" [--set ...]
+  local example=$1 name=$2 names=$3 status=0 pid
+  shift 3
+  "$DEMCRETE" run "$SRC/examples/$example" --out "$WORK/$name-ref" --threads 2 --quiet "${cube[@]}" "$@" > /dev/null ||
+    fail "$name reference run"
+  "$DEMCRETE" run "$SRC/examples/$example" --out "$WORK/$name" --threads 1 --quiet "${cube[@]}" "$@" > /dev/null 2>&1 &
+  pid=$!
+  signal_mid_run TERM "$pid" "$WORK/$name" "$WORK/$name-ref/series.csv"
+  wait "$pid" || status=$?
+  [ "$status" -eq 143 ] || fail "$name: exit status $status after SIGTERM"
+  if /usr/bin/python3 -c "import h5py" 2> /dev/null; then
+    /usr/bin/python3 - "$WORK/$name/checkpoint-0.h5" "$names" <<'PY' || fail "$name: the scenario state's names"
 import sys, h5py
 with h5py.File(sys.argv[1], "r") as f:
     names = sorted(f["scenario_state/names"][()].decode().split())
-assert names == ["curve_strain", "curve_stress", "phase"], names
+assert names == sorted(sys.argv[2].split()), names
 PY
-fi
-"$DEMCRETE" run --restart "$WORK/cube" --threads 2 --quiet > /dev/null || fail "hydrostatic: restart failed"
-for f in final.csv series.csv; do cmp "$WORK/cube-ref/$f" "$WORK/cube/$f" || fail "hydrostatic: $f differs"; done
-/usr/bin/python3 - "$WORK/cube-ref/summary.json" "$WORK/cube/summary.json" <<'PY' || fail "hydrostatic: summary.json differs"
+  fi
+  "$DEMCRETE" run --restart "$WORK/$name" --threads 2 --quiet > /dev/null || fail "$name: restart failed"
+  for f in final.csv series.csv; do cmp "$WORK/$name-ref/$f" "$WORK/$name/$f" || fail "$name: $f differs"; done
+  /usr/bin/python3 - "$WORK/$name-ref/summary.json" "$WORK/$name/summary.json" <<'PY' || fail "$name: summary.json differs"
 import json, sys
 a, b = (json.load(open(f)) for f in sys.argv[1:])
 timing = {"wall_s", "particle_steps_per_s", "threads", "packing"}
 diff = [k for k in a if k not in timing and a[k] != b.get(k)]
 assert not diff, diff
+assert a["stop_reason"] == "unloaded", a.get("stop_reason")
 PY
+}
+specimen_restart hydrostatic.toml hydrostatic "curve_strain curve_stress phase"
+specimen_restart oedometric-slab.toml oedometric "axial_lateral_at_max curve_strain curve_stress phase" \
+  --set specimen.strain_rate_s=15
 
 # Off a terminal: a progress record every 5 % on stderr; none with --quiet;
 # the scenario line on stdout.

@@ -4,8 +4,7 @@
 # the axial strain, strain_rate_s * t exactly (the hydrostatic cube's would be
 # 1 - (1 - rate t)^3); the mean stress is the mean of the three wall stresses; an
 # isotropic packing gives equal stresses on the x and y faces, below the axial one.
-# Then a small cube stopped by SIGTERM and restarted: the same bits and summary,
-# its state (the maximum's axial and lateral stresses) carried by the checkpoint.
+# (Stopped and restarted to the same bits: test_checkpoint.sh.)
 source "$(dirname "$0")/common.sh"
 export DEMCRETE_CACHE="$WORK/cache"
 export DEMCRETE_TOOLS="$WORK/no-tools"
@@ -45,26 +44,4 @@ for x in failures: print("FAIL:", x)
 sys.exit(1 if failures else 0)
 PY
 
-# Stopped and restarted: the same bits.
-cube=(--set specimen.edge_m=0.04 --set specimen.max_mean_stress_pa=50e6 --set packing.r_min_m=0.0035
-      --set packing.r_max_m=0.007 --set simulation.checkpoint_every_steps=100 --set specimen.strain_rate_s=15)
-"$DEMCRETE" run "$SRC/examples/oedometric-slab.toml" --out "$WORK/cube-ref" --threads 2 --quiet "${cube[@]}" \
-  > /dev/null || fail "oedometric reference run"
-"$DEMCRETE" run "$SRC/examples/oedometric-slab.toml" --out "$WORK/cube" --threads 1 --quiet "${cube[@]}" \
-  > /dev/null 2>&1 &
-pid=$!
-signal_mid_run TERM "$pid" "$WORK/cube" "$WORK/cube-ref/series.csv"
-status=0
-wait "$pid" || status=$?
-[ "$status" -eq 143 ] || fail "oedometric: exit status $status after SIGTERM"
-"$DEMCRETE" run --restart "$WORK/cube" --threads 2 --quiet > /dev/null || fail "oedometric: restart failed"
-for f in final.csv series.csv; do cmp "$WORK/cube-ref/$f" "$WORK/cube/$f" || fail "oedometric: $f differs"; done
-/usr/bin/python3 - "$WORK/cube-ref/summary.json" "$WORK/cube/summary.json" <<'PY' || fail "oedometric: summary.json differs"
-import json, sys
-a, b = (json.load(open(f)) for f in sys.argv[1:])
-timing = {"wall_s", "particle_steps_per_s", "threads", "packing"}
-diff = [k for k in a if k not in timing and a[k] != b.get(k)]
-assert not diff, diff
-assert a["stop_reason"] == "unloaded" and a["axial_stress_at_max_pa"] > 0, a.get("stop_reason")
-PY
 echo "oedometric: ok"
