@@ -354,6 +354,8 @@ class HydrostaticRun : public PreparedRun {
   // (hydrostatic) or the axial stress (oedometric), against the volumetric strain
   // (which is the axial strain when the lateral faces are held).
   double curve_stress() const { return oedometric_ ? wall_stress(2) : mean_stress(); }
+  // That stress at the maximum of the mean stress.
+  double curve_stress_at_max() const { return oedometric_ ? axial_at_max_ : max_stress_; }
   const char* name() const { return oedometric_ ? "oedometric" : "hydrostatic"; }
 
   Simulation& simulation() override { return sim_; }
@@ -393,9 +395,9 @@ class HydrostaticRun : public PreparedRun {
         }
         return false;
       }
-      // Unloaded: the mean stress (hydrostatic), or the axial stress (oedometric: the
-      // held lateral faces may keep a locked-in stress), under 0.2 % of its maximum.
-      if (oedometric_ ? wall_stress(2) <= 0.002 * axial_at_max_ : p <= 0.002 * max_stress_) {
+      // Unloaded: the curve's stress under 0.2 % of its value at the maximum (the
+      // axial stress when oedometric: the held lateral faces may keep a stress locked in).
+      if (curve_stress() <= 0.002 * curve_stress_at_max()) {
         reason = "unloaded";
         permanent_ = ev;
         return true;
@@ -435,7 +437,7 @@ class HydrostaticRun : public PreparedRun {
     // Tangent moduli along the loading curve (over tenths of its stress range):
     // elastic, softest (compaction), last (stiffening). Hydrostatic: the bulk
     // modulus dp/d eps_v; oedometric: the constrained modulus d sigma_z / d eps_z.
-    const double top = oedometric_ ? axial_at_max_ : max_stress_;
+    const double top = curve_stress_at_max();
     std::vector<double> moduli;
     for (int tenth = 0; tenth < 10; ++tenth) {
       const double lo = top * tenth / 10.0, hi = top * (tenth + 1) / 10.0;
