@@ -6,12 +6,11 @@ adjusting one parameter per target:
 
   Young's modulus E (30-35 GPa)     <- concrete.interaction_range (lambda: links per DE)
   tensile strength f_t (3.2-4.8 MPa) <- concrete.sigma_c1_pa (sigma_c1: the links' tensile limit)
-  strength f_c (40 MPa)             <- concrete.ks_over_kn (the links' shear stiffness)
+  strength f_c (40 MPa)             <- concrete.cohesion_pa (C: the links fail in shear)
   eps_v at 650 MPa (8-10 %)         <- concrete.eps_c2
-  Poisson's ratio (0.15-0.25)       is checked (K_s/K_n moves it too), not steered
+  Poisson's ratio (0.15-0.25)       is checked, not steered (K_s/K_n sets it, and stays)
 
-The default slopes are those measured on the slab's concrete and the cut cylinders
-(docs/calibration.md).
+The default slopes are those measured on the slab's concrete (docs/calibration.md).
 
 Each update is a secant step in log-log space on the latest two runs (a default
 slope before that), parameters kept in their ranges. Writes, into --out:
@@ -28,8 +27,8 @@ DEMCRETE = os.environ.get("DEMCRETE", os.path.join(ROOT, "build", "app", "demcre
 # parameter, its range, the target quantity, the target value, default log slope d ln(q)/d ln(p)
 KNOBS = [
     ("concrete.interaction_range", (1.0, 2.5), "young_modulus_pa", 32.5e9, 1.6),
-    ("concrete.sigma_c1_pa", (5e6, 200e6), "tensile_strength_pa", 4.0e6, 0.76),
-    ("concrete.ks_over_kn", (0.02, 1.0), "peak_stress_pa", 40e6, 0.39),
+    ("concrete.sigma_c1_pa", (5e6, 200e6), "tensile_strength_pa", 4.0e6, 0.82),
+    ("concrete.cohesion_pa", (0.5e6, 50e6), "peak_stress_pa", 40e6, 0.50),
     ("concrete.eps_c2", (0.002, 0.2), "volumetric_strain_650", 0.09, 0.4),
 ]
 EXAMPLES = {"uniaxial": "uniaxial-slab", "tension": "tension", "hydrostatic": "hydrostatic-slab"}
@@ -80,7 +79,7 @@ def main():
         sys.exit(2)
     os.makedirs(a.out, exist_ok=True)
     # Start from the current defaults (docs/calibration.md).
-    params = {"concrete.interaction_range": 1.45, "concrete.sigma_c1_pa": 50e6, "concrete.ks_over_kn": 0.2,
+    params = {"concrete.interaction_range": 1.45, "concrete.sigma_c1_pa": 20e6, "concrete.cohesion_pa": 6.5e6,
               "concrete.eps_c2": 0.02}
     fixed = {}  # other --set keys (specimen size, radii, ...), passed to every run unchanged
     for kv in a.set:

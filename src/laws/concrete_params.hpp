@@ -33,13 +33,13 @@ struct ConcreteParams {            // [concrete]
   double density_kg_m3 = 2400.0;   // bulk density (SPEC 1): a packed DE has this / the solid fraction
   double young_pa = 30e9;          // local E: K_n = E * R_avg
   double ks_over_kn = 0.2;         // calibrated: f_c / E and Poisson's ratio (docs/calibration.md)
-  double cohesion_pa = 4e6;        // C
+  double cohesion_pa = 6.5e6;      // C, calibrated: f_c (Table 1's 4 MPa is the paper's own specimen's; docs/calibration.md)
   double friction_deg = 30.0;      // phi
   double softening = 5.0;          // zeta
   double tension_ratio = 0.1;      // gamma_t
   double zeta1 = 10.0;
   double zeta2 = 0.4;
-  double sigma_c1_pa = 50e6;       // calibrated: start of compaction, and f_c through the tensile limit
+  double sigma_c1_pa = 20e6;       // calibrated: f_t through the tensile limit gamma_t sigma_c1, and the start of compaction
   double eps_c2 = 0.02;            // calibrated: 650 MPa at eps_v 8-10 %
   double unload_ratio = 2.0;       // kappa_u: not calibrated (no unloading data), docs/calibration.md
   double rolling_stiffness = 2.0;  // beta_r, calibrated with eta: f_c

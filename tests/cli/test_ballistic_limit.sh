@@ -12,8 +12,10 @@ source "$(dirname "$0")/common.sh"
 export DEMCRETE_CACHE="$WORK/cache"
 export DEMCRETE_TOOLS="$WORK/no-tools"
 cp "$SRC/tests/data/small-impact.toml" "$WORK/small.toml"
+# The material is pinned: the run lengths and the range above were chosen on it,
+# and the test is of the search, not of the calibration.
 common=(--set missile.mass_kg=10 --set simulation.duration_s=0.006 --set simulation.vtk_every=-1
-        --set simulation.series_every=20)
+        --set simulation.series_every=20 --set concrete.sigma_c1_pa=50e6 --set concrete.cohesion_pa=4e6)
 
 bad() {  # fragment args...
   local fragment=$1 status=0

@@ -10,7 +10,7 @@ python3 - "$WORK/cal" <<'PY'
 import os, sys, tomllib
 out = sys.argv[1]
 params = tomllib.load(open(os.path.join(out, "calibrated.toml"), "rb"))["concrete"]
-assert set(params) == {"interaction_range", "sigma_c1_pa", "ks_over_kn", "eps_c2"}, params
+assert set(params) == {"interaction_range", "sigma_c1_pa", "cohesion_pa", "eps_c2"}, params
 report = open(os.path.join(out, "report.md")).read()
 assert "| 0 |" in report and "Best: E = " in report and "f_t = " in report, report
 for kind in ("uniaxial-0", "tension-0", "hydrostatic-0"):
