@@ -34,6 +34,21 @@ KNOBS = [
 EXAMPLES = {"uniaxial": "uniaxial-slab", "tension": "tension", "hydrostatic": "hydrostatic-slab"}
 
 
+def defaults(keys):
+    """The defaults of the given scenario keys, as `demcrete run --keys` lists them
+    (name, type, default, range: one key a line)."""
+    listing = subprocess.run([DEMCRETE, "run", "--keys"], check=True, capture_output=True, text=True).stdout
+    found = {}
+    for line in listing.splitlines():
+        fields = line.split()
+        if len(fields) >= 3 and fields[0] in keys:
+            found[fields[0]] = float(fields[2])
+    missing = set(keys) - set(found)
+    if missing:
+        sys.exit(f"error: {DEMCRETE}:0: `run --keys` lists no default for {sorted(missing)}")
+    return found
+
+
 def run(kind, out, sets, threads):
     example = os.path.join(ROOT, "examples", f"{EXAMPLES[kind]}.toml")
     args = [DEMCRETE, "run", example, "--out", out, "--quiet", "--threads", str(threads), "--set", "simulation.vtk_every=-1"]
@@ -78,9 +93,8 @@ def main():
         print(f"error: {a.out}:0: output folder exists and is not empty; give a new --out", file=sys.stderr)
         sys.exit(2)
     os.makedirs(a.out, exist_ok=True)
-    # Start from the current defaults (docs/calibration.md).
-    params = {"concrete.interaction_range": 1.45, "concrete.sigma_c1_pa": 20e6, "concrete.cohesion_pa": 6.5e6,
-              "concrete.eps_c2": 0.02}
+    # Start from the program's own defaults (docs/calibration.md).
+    params = defaults([k for k, *_ in KNOBS])
     fixed = {}  # other --set keys (specimen size, radii, ...), passed to every run unchanged
     for kv in a.set:
         k, v = kv.split("=", 1)

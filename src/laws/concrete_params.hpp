@@ -32,7 +32,7 @@ struct ConcreteParams {            // [concrete]
   ConcreteLaw law = ConcreteLaw::Hardening;
   double density_kg_m3 = 2400.0;   // bulk density (SPEC 1): a packed DE has this / the solid fraction
   double young_pa = 30e9;          // local E: K_n = E * R_avg
-  double ks_over_kn = 0.2;         // calibrated: f_c / E and Poisson's ratio (docs/calibration.md)
+  double ks_over_kn = 0.2;         // calibrated: Poisson's ratio (docs/calibration.md)
   double cohesion_pa = 6.5e6;      // C, calibrated: f_c (Table 1's 4 MPa is the paper's own specimen's; docs/calibration.md)
   double friction_deg = 30.0;      // phi
   double softening = 5.0;          // zeta
