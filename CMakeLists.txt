@@ -13,6 +13,7 @@ option(DEMCRETE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitiz
 option(DEMCRETE_TESTS "Build the test suite" ON)
 option(DEMCRETE_BENCH "Build the benchmarks" ON)
 option(DEMCRETE_FUZZ "Build only the libFuzzer harnesses of the input readers (clang++; tools/fuzz.sh)" OFF)
+option(DEMCRETE_MPI "Run one simulation on several MPI ranks (docs/parallel.md), when MPI is installed" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
@@ -22,6 +23,17 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
+if(DEMCRETE_MPI AND NOT DEMCRETE_FUZZ)
+  # Debian's libopenmpi-dev; without it the build is the one-rank program.
+  find_package(MPI COMPONENTS CXX)
+  if(NOT MPI_CXX_FOUND)
+    message(STATUS "MPI not found: demcrete runs on one rank")
+  endif()
+endif()
+set(DEMCRETE_WITH_MPI FALSE)
+if(DEMCRETE_MPI AND MPI_CXX_FOUND)
+  set(DEMCRETE_WITH_MPI TRUE)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No fused multiply-add contraction: a*b + c is rounded twice on every

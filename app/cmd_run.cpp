@@ -5,13 +5,16 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 
 #include "commands.hpp"
+#include "core/comm.hpp"
 #include "exit_status.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
@@ -61,6 +64,14 @@ ScenarioSource scenario_source(const RunOptions& o) {
   return source;
 }
 
+// Threads a rank takes by default: the cores shared out among the ranks on this
+// machine (Open MPI says how many; else all ranks are taken to share it).
+int default_threads_per_rank() {
+  const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+  const int on_this_machine = local ? std::max(1, std::atoi(local)) : comm::ranks();
+  return std::max(1, omp_get_num_procs() / on_this_machine);
+}
+
 int run(const RunOptions& o) {
   if (o.keys) {
     std::fputs(describe_parameters().c_str(), stdout);
@@ -91,27 +102,55 @@ int run(const RunOptions& o) {
     if (!restart) source = scenario_source(o);
     const int threads = o.threads > 0 ? o.threads : scenario.params.simulation.threads;
     if (threads > 0) omp_set_num_threads(threads);
+    else if (comm::ranks() > 1) omp_set_num_threads(default_threads_per_rank());
+    // On several MPI ranks, rank 0 writes the run's folder; the others step their
+    // share of the DEs with their scratch files in a private folder (docs/parallel.md).
+    const bool writer = comm::rank() == 0;
     // Claimed before any work (packing included); given back if the run is refused.
     // A restart continues in the folder of its checkpoint.
-    OutputFolder folder = restart ? OutputFolder::resume(fs::path(checkpoint).has_parent_path()
-                                                             ? fs::path(checkpoint).parent_path()
-                                                             : fs::path("."))
-                                  : OutputFolder::claim(o.out, scenario.params.simulation.name, o.quiet);
+    std::optional<OutputFolder> claimed;
+    bool refused = false;
+    try {
+      claimed.emplace(!writer ? OutputFolder::scratch()
+                      : restart ? OutputFolder::resume(fs::path(checkpoint).has_parent_path()
+                                                           ? fs::path(checkpoint).parent_path()
+                                                           : fs::path("."))
+                                : OutputFolder::claim(o.out, scenario.params.simulation.name, o.quiet));
+    } catch (const InputError&) {
+      refused = true;
+      if (comm::max_over_ranks(1) != 0) throw;  // every rank learns it, and stops with it
+    }
+    // (On several ranks: the folder refused on one rank stops them all, before any work.)
+    if (!refused && comm::max_over_ranks(0) != 0)
+      throw InputError(o.out, 0, "the output folder was refused on another MPI rank");
+    OutputFolder& folder = *claimed;
     const fs::path& out = folder.path();
     try {
       std::unique_ptr<PreparedRun> prepared = prepare_run(scenario);  // reads every input: may still refuse
       RunSettings settings;
       settings.out_dir = out.string();
-      settings.quiet = o.quiet;
-      settings.progress = !o.quiet && isatty(STDERR_FILENO);
-      settings.progress_records = !o.quiet && !settings.progress;
+      settings.quiet = o.quiet || !writer;
+      settings.progress = !settings.quiet && isatty(STDERR_FILENO);
+      settings.progress_records = !settings.quiet && !settings.progress;
       settings.source = source;
       settings.restart_from = checkpoint;
+      settings.write_files = writer;
+      if (!writer) {
+        install_interrupt_handlers();
+        // Stopped by a signal, it stops after the same step as rank 0, which reports it.
+        prepared->run(settings);
+        folder.abandon();
+        return 0;
+      }
       if (!o.quiet) {
         if (restart)
           std::printf("demcrete: scenario %s (%s), %d threads, continuing from %s\n",
                       scenario.params.simulation.name.c_str(), scenario.file.c_str(), omp_get_max_threads(),
                       checkpoint.c_str());
+        else if (comm::ranks() > 1)
+          std::printf("demcrete: scenario %s (%s), %d MPI ranks of %d threads, results in %s\n",
+                      scenario.params.simulation.name.c_str(), scenario.file.c_str(), comm::ranks(),
+                      omp_get_max_threads(), out.c_str());
         else
           std::printf("demcrete: scenario %s (%s), %d threads, results in %s\n",
                       scenario.params.simulation.name.c_str(), scenario.file.c_str(), omp_get_max_threads(),

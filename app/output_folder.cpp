@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -92,8 +93,16 @@ OutputFolder OutputFolder::resume(const fs::path& folder) {
   return OutputFolder(folder, false);
 }
 
+OutputFolder OutputFolder::scratch() {
+  const char* tmp = std::getenv("TMPDIR");
+  std::string pattern = (fs::path(tmp && *tmp ? tmp : "/tmp") / "demcrete-rank-XXXXXX").string();
+  if (!::mkdtemp(pattern.data()))
+    throw InputError(pattern, 0, std::string("cannot make a scratch folder: ") + std::strerror(errno));
+  return OutputFolder(pattern, true, true);
+}
+
 OutputFolder::OutputFolder(OutputFolder&& other) noexcept
-    : path_(std::move(other.path_)), created_(other.created_), held_(other.held_) {
+    : path_(std::move(other.path_)), created_(other.created_), scratch_(other.scratch_), held_(other.held_) {
   other.held_ = false;
 }
 
@@ -103,7 +112,8 @@ void OutputFolder::finish() {
   if (!held_) return;
   held_ = false;
   std::error_code ec;
-  fs::remove(path_ / kLockName, ec);
+  if (scratch_) fs::remove_all(path_, ec);
+  else fs::remove(path_ / kLockName, ec);
 }
 
 void OutputFolder::abandon() {

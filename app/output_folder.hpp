@@ -22,6 +22,10 @@ class OutputFolder {
   // The folder of a stopped run, continued by --restart: it holds that run's files,
   // and a lock that a killed run left behind is taken over.
   static OutputFolder resume(const std::filesystem::path& folder);
+  // A new private folder under $TMPDIR (else /tmp), for what an MPI rank other
+  // than 0 writes while it steps its share (docs/parallel.md); finish() and
+  // abandon() remove it and everything in it.
+  static OutputFolder scratch();
 
   OutputFolder(OutputFolder&& other) noexcept;
   OutputFolder& operator=(OutputFolder&&) = delete;
@@ -35,9 +39,11 @@ class OutputFolder {
   void abandon();
 
  private:
-  OutputFolder(std::filesystem::path path, bool created) : path_(std::move(path)), created_(created) {}
+  OutputFolder(std::filesystem::path path, bool created, bool scratch = false)
+      : path_(std::move(path)), created_(created), scratch_(scratch) {}
   std::filesystem::path path_;
   bool created_ = false;
+  bool scratch_ = false;
   bool held_ = true;
 };
 

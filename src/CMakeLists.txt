@@ -17,6 +17,11 @@ target_compile_definitions(demcrete_lib PRIVATE ${HDF5_DEFINITIONS} DEMCRETE_VER
 target_link_libraries(demcrete_lib PUBLIC ${HDF5_C_LIBRARIES})
 # The VTK snapshots' compression (io/vtk.cpp): Debian's zlib1g-dev.
 target_link_libraries(demcrete_lib PUBLIC ZLIB::ZLIB)
+# Several ranks (core/comm.cpp, docs/parallel.md): Debian's OpenMPI.
+if(DEMCRETE_WITH_MPI)
+  target_link_libraries(demcrete_lib PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(demcrete_lib PUBLIC DEMCRETE_WITH_MPI)
+endif()
 # The scenario `demcrete run` runs with no argument is examples/impact-reference.toml
 # itself, compiled in at build time (again whenever the file changes).
 set(DEMCRETE_DEFAULT_SCENARIO ${PROJECT_SOURCE_DIR}/examples/impact-reference.toml)

@@ -18,10 +18,17 @@ set(DEMCRETE_LONG_CLI_TESTS test_specimens test_plots test_calibrate test_impact
     test_ballistic_limit)
 foreach(script ${DEMCRETE_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
+  # Several MPI ranks (mpirun): only in a build with MPI, labelled mpi.
+  if(name STREQUAL "test_mpi" AND NOT DEMCRETE_WITH_MPI)
+    continue()
+  endif()
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:demcrete> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${name} PROPERTIES TIMEOUT 1200)
   if(name IN_LIST DEMCRETE_LONG_CLI_TESTS)
     set_tests_properties(cli.${name} PROPERTIES LABELS long)
+  endif()
+  if(name STREQUAL "test_mpi")
+    set_tests_properties(cli.${name} PROPERTIES LABELS mpi)
   endif()
   # The digests are of the default build's bits; -march=native computes others
   # (docs/performance.md), so there they are not checked.

@@ -19,6 +19,7 @@ packages=(
   clang libclang-rt-dev       # the libFuzzer harnesses of the readers (tools/fuzz.sh)
   pybind11-dev python3-pybind11 python3-dev  # the Python module demcrete (python/, docs/python.md)
   python3-pytest              # its tests (python/tests/)
+  libopenmpi-dev openmpi-bin  # one run on several MPI ranks (docs/parallel.md)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -14,6 +14,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/comm.hpp"
 #include "core/link_kernel.hpp"
 #include "core/parallel.hpp"
 #include "laws/concrete_law.hpp"
@@ -137,7 +138,8 @@ void Simulation::compute_interaction_forces() {
   const std::size_t force_block = force_block_size(n);
   std::vector<InteractionEnergy> partial(block_count(n, force_block));
   // Threads take runs of blocks of about equal time at the last step (at the
-  // first, of equal interaction counts).
+  // first, of equal interaction counts); on several ranks, of this rank's blocks.
+  const std::size_t first_block = rank_begin() / force_block, last_block = block_count(rank_end(), force_block);
   for_blocks_timed(n, force_block, s.first_offset, force_block_seconds_,
                    [&](std::size_t begin, std::size_t end, std::size_t block) {
     InteractionEnergy terms;  // the block's sums
@@ -314,7 +316,12 @@ void Simulation::compute_interaction_forces() {
       P.torque[p] = block_torque[p - begin];
     }
     partial[block] = terms;
-  });
+  }, first_block, last_block);
+  if (!rank_des_.empty()) {  // every rank's block sums, to be added in block order
+    std::vector<std::size_t> pieces(rank_des_.size());
+    for (std::size_t r = 0; r < pieces.size(); ++r) pieces[r] = block_count(rank_des_[r], force_block);
+    comm::share_pieces(partial, pieces);
+  }
   elastic_ = 0.0;
   for (const InteractionEnergy& p : partial) {
     energy.friction += p.friction;
@@ -336,7 +343,8 @@ void Simulation::gather_forces() {
   ParticleStore& P = particles;
   // Threads take runs of blocks of about equal time at the last step (at the
   // first, of equal second-role counts).
-  for_blocks_timed(P.size(), force_block_size(P.size()), s.second_offset, gather_block_seconds_,
+  const std::size_t block = force_block_size(P.size());
+  for_blocks_timed(P.size(), block, s.second_offset, gather_block_seconds_,
                    [&](std::size_t begin, std::size_t end, std::size_t) {
     for (std::size_t p = begin; p < end; ++p) {
       Vec3 force = P.force[p], torque = P.torque[p];
@@ -361,7 +369,7 @@ void Simulation::gather_forces() {
       P.force[p] = force;
       P.torque[p] = torque;
     }
-  });
+  }, rank_begin() / block, block_count(rank_end(), block));
   // Wall and body contacts: few, added in list order (deterministic).
   for (Wall& w : walls) w.force.setZero();
   for (RigidBody& b : bodies) {

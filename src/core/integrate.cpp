@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/comm.hpp"
 #include "core/integrate_kernel.hpp"
 #include "core/link_kernel.hpp"  // as_doubles
 #include "core/parallel.hpp"
@@ -52,7 +53,9 @@ void Simulation::integrate() {
   context.gravity[0] = gravity.x(), context.gravity[1] = gravity.y(), context.gravity[2] = gravity.z();
   context.step = step;
   context.alpha = alpha;
-  for_blocks(P.size(), [&](std::size_t begin, std::size_t end, std::size_t block) {
+  // On several ranks, this rank's blocks (whole ones: core/decomposition.cpp).
+  const std::size_t first_block = rank_begin() / kBlock, last_block = block_count(rank_end());
+  for_blocks(P.size(), kBlock, first_block, last_block, [&](std::size_t begin, std::size_t end, std::size_t block) {
     Partial& part = partial[block];
     auto& acc = part.acc;
     IntegrateTerms terms;
@@ -70,6 +73,11 @@ void Simulation::integrate() {
       }
     }
   });
+  if (!rank_des_.empty()) {  // every rank's block sums, to be added in block order
+    std::vector<std::size_t> pieces(rank_des_.size());
+    for (std::size_t r = 0; r < pieces.size(); ++r) pieces[r] = block_count(rank_des_[r]);
+    comm::share_pieces(partial, pieces);
+  }
   Sums sums;
   double max_speed2 = 0.0;
   std::array<double, 4> damping_by_region{};

@@ -29,6 +29,17 @@ void for_blocks(std::size_t n, std::size_t block, Fn&& fn) {
   }
 }
 
+// The same over blocks [first, last) only (a rank's share of the DEs, core/comm.hpp).
+template <class Fn>
+void for_blocks(std::size_t n, std::size_t block, std::size_t first, std::size_t last, Fn&& fn) {
+  const long nb = static_cast<long>(std::min(last, block_count(n, block)));
+#pragma omp parallel for schedule(static)
+  for (long b = static_cast<long>(first); b < nb; ++b) {
+    const std::size_t begin = static_cast<std::size_t>(b) * block;
+    fn(begin, std::min(n, begin + block), static_cast<std::size_t>(b));
+  }
+}
+
 // As for_blocks, but each thread takes one contiguous run of blocks of about
 // equal cost, cost[b] being the seconds block b took the last time (updated
 // here): the runs follow where an impact makes the law expensive (contacts,
@@ -37,11 +48,14 @@ void for_blocks(std::size_t n, std::size_t block, Fn&& fn) {
 // of the wrong size (first call, new DE count) starts from the work of the
 // items: item i costs (work_prefix[i+1] - work_prefix[i]) + 1, work_prefix of
 // size n + 1 and non-decreasing (e.g. a CSR offset array: the interactions of
-// each DE).
+// each DE). Only blocks [first, last) are run (a rank's share, core/comm.hpp).
 template <class Offset, class Fn>
 void for_blocks_timed(std::size_t n, std::size_t block, const std::vector<Offset>& work_prefix,
-                      std::vector<double>& cost, Fn&& fn) {
+                      std::vector<double>& cost, Fn&& fn, std::size_t first = 0,
+                      std::size_t last = static_cast<std::size_t>(-1)) {
   const std::size_t nb = block_count(n, block);
+  first = std::min(first, nb);
+  last = std::clamp(last, first, nb);
   if (cost.size() != nb) {
     cost.resize(nb);
     for (std::size_t b = 0; b < nb; ++b) {
@@ -49,19 +63,21 @@ void for_blocks_timed(std::size_t n, std::size_t block, const std::vector<Offset
       cost[b] = static_cast<double>(work_prefix[hi] - work_prefix[lo] + (hi - lo));
     }
   }
-  std::vector<double> before(nb + 1, 0.0);  // cumulative cost before block b
-  for (std::size_t b = 0; b < nb; ++b) before[b + 1] = before[b] + cost[b];
+  const std::size_t count = last - first;
+  std::vector<double> before(count + 1, 0.0);  // cumulative cost before block first + b
+  for (std::size_t b = 0; b < count; ++b) before[b + 1] = before[b] + cost[first + b];
 #pragma omp parallel
   {
     const int threads = omp_get_num_threads(), thread = omp_get_thread_num();
-    // First block whose cumulative cost reaches thread t's share (t = threads: nb).
+    // First block whose cumulative cost reaches thread t's share (t = threads: last).
     auto first_block = [&](int t) -> std::size_t {
-      if (t >= threads) return nb;
-      const double target = before[nb] * t / threads;
-      return static_cast<std::size_t>(std::lower_bound(before.begin(), before.begin() + nb, target) - before.begin());
+      if (t >= threads) return last;
+      const double target = before[count] * t / threads;
+      return first + static_cast<std::size_t>(std::lower_bound(before.begin(), before.begin() + count, target) -
+                                              before.begin());
     };
-    const std::size_t last = first_block(thread + 1);
-    for (std::size_t b = first_block(thread); b < last; ++b) {
+    const std::size_t stop = first_block(thread + 1);
+    for (std::size_t b = first_block(thread); b < stop; ++b) {
       const double start = omp_get_wtime();
       const std::size_t begin = b * block;
       fn(begin, std::min(n, begin + block), b);

@@ -38,6 +38,7 @@ bool Simulation::needs_rebuild() const {
 
 void Simulation::rebuild_neighbours() {
   ScopedPhase timer(timers, Phase::Neighbour);
+  share_state();  // the merge reads every interaction's history (on several ranks)
   ++rebuild_count;
   // DEs moved from outside the step: no interaction is known to be at rest.
   const bool moved_from_outside = rebuild_requested_;

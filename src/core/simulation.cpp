@@ -127,16 +127,20 @@ void Simulation::create_cohesive_links() {
 void Simulation::step() {
   assert(initialised_);
   update_neighbours();  // core/rebuild.cpp: the list, or the wall and body contacts alone
+  assign_ranks();        // core/decomposition.cpp: which DEs this rank steps (all on one rank)
   {
     ScopedPhase timer(timers, Phase::Forces);
     compute_interaction_forces();   // core/force_loop.cpp
+    share_interaction_state();      // core/decomposition.cpp
     compute_body_contact_forces();  // core/body_contacts.cpp
     gather_forces();                // core/force_loop.cpp
+    share_forces();
     first_evaluation_ = false;
   }
   {
     ScopedPhase timer(timers, Phase::Integration);
     integrate();  // core/integrate.cpp, core/rigid_bodies.cpp
+    share_kinematics();
   }
   time += dt;
   ++step_count;

@@ -77,6 +77,16 @@ class Simulation {
   double kinetic_energy() const { return kinetic_; }
   double elastic_energy() const { return elastic_; }
   EnergySnapshot energy_snapshot() const;
+  // On several MPI ranks (docs/parallel.md) each rank's copy of the interactions
+  // holds, after a step, only its own DEs' and those at its border up to date;
+  // this copies every rank's to every rank, so that the whole store can be read
+  // (statistics, sections, VTK, checkpoints). Every rank must call it at the same
+  // point of the run (the run loop does before each sample, snapshot and
+  // checkpoint). Nothing to do on one rank.
+  void share_state();
+  // The interactions between two ranks' DEs at the last assignment of the shares
+  // (0 on one rank): what each step shares of the store.
+  std::size_t border_interaction_count() const { return border_interactions_.size(); }
   // Elastic energy at the current positions, from scratch (used at t = 0).
   double compute_elastic_energy() const;
   // Bytes of the per-step arrays beyond the particle and interaction stores
@@ -119,6 +129,15 @@ class Simulation {
   void compute_body_contact_forces();
   void gather_forces();
   void integrate();
+  // Several MPI ranks (core/decomposition.cpp, docs/parallel.md): which DEs this
+  // rank steps, and the pieces each rank computed, copied to every rank. On one
+  // rank they do nothing.
+  void assign_ranks();
+  void share_interaction_state();
+  void share_forces();
+  void share_kinematics();
+  std::size_t rank_begin() const { return rank_des_.empty() ? 0 : rank_des_[rank_]; }
+  std::size_t rank_end() const { return rank_des_.empty() ? particles.size() : rank_des_[rank_ + 1]; }
   // Moves the walls and the rigid bodies, adds their works, and their kinetic
   // energy to `kinetic`.
   void integrate_walls_and_bodies(double& kinetic);
@@ -135,6 +154,21 @@ class Simulation {
   // Seconds each block of the force loop and of the gather took at the last
   // step: how the next step shares the blocks between threads (never what they compute).
   std::vector<double> force_block_seconds_, gather_block_seconds_;
+  // The first DE of each rank's share and the DE count (ranks + 1 entries): whole
+  // blocks of kBlock DEs (core/parallel.hpp), so that every block sum of the step
+  // is taken by one rank as on one rank; empty on one rank. Assigned at each
+  // build of the list, by interaction counts; never part of the state (which
+  // rank steps a DE changes no bit).
+  std::vector<std::size_t> rank_des_;
+  int rank_ = 0;
+  // The interactions between two ranks' DEs, each rank's after the other (those
+  // of which it computes the step: its DEs are `first`), in store order, and
+  // where each rank's begin (ranks + 1 entries): what the step shares, since the
+  // other rank's gather needs them.
+  std::vector<Index> border_interactions_;
+  std::vector<std::size_t> border_begin_;
+  bool state_shared_ = true;  // every rank's interactions copied here since the last step
+  std::int64_t ranks_assigned_at_ = -1;  // rebuild_count at the assignment
   // DE p is frozen: fully fixed with no velocity and no spin (it does not move).
   // Read from the DE arrays when needed (few interactions ask: a slab's clamped
   // border), rather than stored per DE and set by a pass of its own each step.

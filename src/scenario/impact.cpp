@@ -202,6 +202,7 @@ class ImpactRun : public PreparedRun {
         time_of_max_penetration_ = s.time;
       }
       while (next_section_ < std::size(kSectionTimes) && s.time >= kSectionTimes[next_section_] - 0.5 * s.dt) {
+        sim_.share_state();  // a section reads every interaction (on several ranks)
         write_section(out / "sections", kSectionTimes[next_section_]);
         ++next_section_;
       }

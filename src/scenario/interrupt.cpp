@@ -31,6 +31,10 @@ void install_interrupt_handlers() {
 
 int interrupt_signal() { return g_signal; }
 
+void note_interrupt(int signal) {
+  if (g_signal == 0) g_signal = signal;
+}
+
 const char* signal_name(int signal) {
   switch (signal) {
     case SIGINT: return "SIGINT";

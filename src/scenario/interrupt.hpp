@@ -11,6 +11,10 @@ void install_interrupt_handlers();
 // 0, or the first signal received since install_interrupt_handlers().
 int interrupt_signal();
 
+// Records `signal` as received when none was: on several MPI ranks, the signal
+// another rank received (the run loop agrees on it after each step).
+void note_interrupt(int signal);
+
 // "SIGINT", "SIGTERM".
 const char* signal_name(int signal);
 

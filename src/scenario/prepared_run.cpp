@@ -37,6 +37,7 @@ std::string PreparedRun::checkpoint() {
 
 nlohmann::json PreparedRun::finish(const std::string& out_dir) {
   if (!session_) throw std::logic_error("the run has not begun");
+  simulation().share_state();  // the end's outputs read every interaction (on several ranks)
   return conclude(session_->result(), out_dir);
 }
 

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "analysis/link_statistics.hpp"
+#include "core/comm.hpp"
 #include "io/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/input_bounds.hpp"
@@ -132,7 +133,9 @@ nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, c
   j["dt_safety"] = sim.params.simulation.dt_safety;
   j["steps"] = loop.steps;
   j["simulated_time_s"] = sim.time;
-  j["threads"] = omp_get_max_threads();
+  j["threads"] = omp_get_max_threads();  // per rank
+  j["ranks"] = comm::ranks();
+  if (comm::ranks() > 1) j["border_interactions"] = sim.border_interaction_count();
   j["wall_s"] = loop.wall_s;
   j["particle_steps_per_s"] =
       loop.wall_s > 0 ? static_cast<double>(n) * static_cast<double>(loop.session_steps) / loop.wall_s : 0.0;

@@ -19,6 +19,9 @@ struct RunSettings {
   bool progress_records = false;  // off a terminal: a progress record every 5 % or 30 s
   ScenarioSource source;     // recorded in the checkpoints
   std::string restart_from;  // a checkpoint to continue from (empty: from t = 0)
+  // false on the MPI ranks other than 0 (docs/parallel.md): the same steps, but no
+  // VTK and no checkpoint, and series.csv in their own scratch folder.
+  bool write_files = true;
 };
 
 // One column of series.csv: the header names the quantity and its unit.

@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 #include <stdexcept>
 
+#include "core/comm.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "io/vtk.hpp"
@@ -128,6 +129,7 @@ class RunSession::Progress {
 RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings settings)
     : sim_(sim), control_(std::move(control)), settings_(std::move(settings)) {
   const fs::path out(settings_.out_dir);
+  if (!settings_.write_files) control_.vtk_every = 0;
   const bool vtk = control_.vtk_every > 0;
   record_.source = settings_.source;
   const bool restart = !settings_.restart_from.empty();
@@ -141,7 +143,7 @@ RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings setting
   } else {
     record_.loop_first_step = sim_.step_count;
   }
-  series_ = open_series(out / "series.csv", control_, restart ? &record_ : nullptr);
+  series_ = open_series(out / "series.csv", control_, restart && settings_.write_files ? &record_ : nullptr);
   if (vtk) fs::create_directories(out / "vtk");
 
   const double start = omp_get_wtime();
@@ -175,6 +177,7 @@ void RunSession::stop_if_diverged() {
 
 void RunSession::sample() {
   ScopedPhase timer(sim_.timers, Phase::Output);
+  sim_.share_state();  // on several ranks, every rank's interactions (a sample reads them all)
   char cell[32];
   last_row_.resize(control_.columns.size());
   for (std::size_t c = 0; c < control_.columns.size(); ++c) {
@@ -193,6 +196,7 @@ void RunSession::sample() {
 
 void RunSession::snapshot() {
   ScopedPhase timer(sim_.timers, Phase::Output);
+  sim_.share_state();
   const std::string stem = fmt::format("{:08d}", sim_.step_count);
   std::vector<VtkField> extra;
   if (control_.particle_fields) extra = control_.particle_fields(sim_);
@@ -215,6 +219,11 @@ void RunSession::snapshot() {
 
 void RunSession::checkpoint() {
   ScopedPhase timer(sim_.timers, Phase::Output);
+  sim_.share_state();  // on every rank; rank 0 writes
+  if (!settings_.write_files) {
+    last_checkpoint_ = omp_get_wtime();
+    return;
+  }
   const fs::path out(settings_.out_dir);
   series_.flush();
   record_.series_bytes = static_cast<std::int64_t>(fs::file_size(out / "series.csv"));
@@ -257,9 +266,13 @@ std::int64_t RunSession::advance(std::int64_t steps) {
     if (vtk && (s % control_.vtk_every == 0 || last || stop)) snapshot();
     stop_if_diverged();  // before any checkpoint: a checkpoint never holds a diverged state
     // A checkpoint after a whole step (none after the last: the run is complete).
-    const int signal = interrupt_signal();
-    const bool due = signal != 0 || (sp.checkpoint_every_steps > 0 && s % sp.checkpoint_every_steps == 0) ||
-                     (sp.checkpoint_every_s > 0.0 && omp_get_wtime() - last_checkpoint_ >= sp.checkpoint_every_s);
+    // On several ranks every rank checkpoints and stops after the same step.
+    const int signal = comm::max_over_ranks(interrupt_signal());
+    if (signal != 0) note_interrupt(signal);
+    const bool due = comm::max_over_ranks(signal != 0 ||
+                                          (sp.checkpoint_every_steps > 0 && s % sp.checkpoint_every_steps == 0) ||
+                                          (sp.checkpoint_every_s > 0.0 &&
+                                           omp_get_wtime() - last_checkpoint_ >= sp.checkpoint_every_s)) != 0;
     if (due && !last && !stop) checkpoint();
     if (signal != 0 && !last && !stop) {
       result_.interrupted_by = signal;

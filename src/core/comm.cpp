@@ -1,0 +1,105 @@
+#include "core/comm.hpp"
+
+#include <cstdlib>
+
+#ifdef DEMCRETE_WITH_MPI
+#include <mpi.h>
+
+#include <climits>
+#include <stdexcept>
+#endif
+
+namespace demcrete::comm {
+
+#ifdef DEMCRETE_WITH_MPI
+
+namespace {
+bool started() {
+  int initialised = 0, finalised = 0;
+  MPI_Initialized(&initialised);
+  MPI_Finalized(&finalised);
+  return initialised && !finalised;
+}
+}  // namespace
+
+bool built_with_mpi() { return true; }
+
+int rank() {
+  if (!started()) return 0;
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+int ranks() {
+  if (!started()) return 1;
+  int n = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
+}
+
+void share_pieces(void* data, std::size_t element_bytes, const std::vector<std::size_t>& begin) {
+  const int n = ranks();
+  if (n <= 1 || element_bytes == 0) return;
+  if (begin.size() != static_cast<std::size_t>(n) + 1) throw std::logic_error("share_pieces: one piece per rank");
+  // Counts in elements of a contiguous type of element_bytes bytes: 2^31 elements a piece at most.
+  if (begin.back() > static_cast<std::size_t>(INT_MAX)) throw std::length_error("share_pieces: over 2^31 elements");
+  MPI_Datatype element;
+  MPI_Type_contiguous(static_cast<int>(element_bytes), MPI_BYTE, &element);
+  MPI_Type_commit(&element);
+  std::vector<int> counts(n), displacements(n);
+  for (int r = 0; r < n; ++r) {
+    displacements[r] = static_cast<int>(begin[r]);
+    counts[r] = static_cast<int>(begin[r + 1] - begin[r]);
+  }
+  MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, data, counts.data(), displacements.data(), element,
+                 MPI_COMM_WORLD);
+  MPI_Type_free(&element);
+}
+
+void start(int& argc, char**& argv) {
+  if (started()) return;
+  // Only when a launcher (mpirun, srun) started several ranks: a plain `demcrete
+  // run`, or one rank, or a sweep's point started by a rank, runs without MPI's
+  // start-up (a singleton start costs time and may print).
+  const auto above_one = [](const char* name) {
+    const char* value = std::getenv(name);
+    return value && std::atol(value) > 1;
+  };
+  if (!above_one("OMPI_COMM_WORLD_SIZE") && !above_one("PMI_SIZE") &&
+      !(std::getenv("PMIX_RANK") && above_one("SLURM_STEP_NUM_TASKS")))
+    return;
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+}
+
+void finish(int status) {
+  if (started()) {
+    // Bad input (2) and a diverged run (3) end every rank at the same point, as
+    // does a signal (128 + N, after the same step): those finish normally.
+    if (ranks() > 1 && status != 0 && status != 2 && status != 3 && status < 128) MPI_Abort(MPI_COMM_WORLD, status);
+    MPI_Finalize();
+  }
+  std::exit(status);
+}
+
+int max_over_ranks(int value) {
+  if (ranks() <= 1) return value;
+  int result = value;
+  MPI_Allreduce(&value, &result, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  return result;
+}
+
+#else
+
+bool built_with_mpi() { return false; }
+void start(int&, char**&) {}
+void finish(int status) { std::exit(status); }
+int rank() { return 0; }
+int ranks() { return 1; }
+void share_pieces(void*, std::size_t, const std::vector<std::size_t>&) {}
+int max_over_ranks(int value) { return value; }
+
+#endif
+
+}  // namespace demcrete::comm

@@ -1,0 +1,39 @@
+// The processes of one run (MPI ranks; docs/parallel.md). Built without MPI, or
+// with MPI not initialised (the tests, the Python module), there is one rank and
+// every call below does nothing. Only `demcrete run` starts MPI (app/main.cpp).
+#pragma once
+#include <cstddef>
+#include <vector>
+
+namespace demcrete::comm {
+
+// This process's rank and the number of ranks (0 and 1 without MPI).
+int rank();
+int ranks();
+// Whether this build can run on several ranks.
+bool built_with_mpi();
+
+// Every rank holds an array of `element_bytes`-byte elements, the same length on
+// all of them, and has written its own piece [begin[r], begin[r + 1]) (r its rank;
+// begin has ranks() + 1 non-decreasing entries, begin[0] = 0): afterwards every
+// rank holds every piece, copied bit for bit.
+void share_pieces(void* data, std::size_t element_bytes, const std::vector<std::size_t>& begin);
+
+template <class T>
+void share_pieces(std::vector<T>& v, const std::vector<std::size_t>& begin) {
+  if (ranks() > 1) share_pieces(v.data(), sizeof(T), begin);
+}
+
+// Starts MPI (threads funnelled through the main one) when built with it and
+// started by a launcher (mpirun, srun; otherwise one rank without MPI).
+// finish(status) ends the process. On several ranks an internal failure (a
+// status from 1 to 127 other than 2, bad input, and 3, diverged, which every
+// rank meets at the same point) aborts every rank with it: a rank that fails
+// while the others wait in the step must not leave them waiting.
+void start(int& argc, char**& argv);
+[[noreturn]] void finish(int status);
+
+// The largest of every rank's value (the same on all ranks afterwards).
+int max_over_ranks(int value);
+
+}  // namespace demcrete::comm

@@ -1,0 +1,99 @@
+# One run on 1, 2 and 3 MPI ranks, 1 and 2 threads each, gives the same bits
+# (final.csv, series.csv): a bonded block, the uniaxial test and 0.5 ms of the
+# reference impact. A run stopped on 2 ranks restarts on 1 and on 3 to the same
+# bits; a refused folder stops every rank with exit 2 (docs/parallel.md).
+source "$(dirname "$0")/common.sh"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
+export OMPI_MCA_rmaps_base_oversubscribe=1
+# More threads than cores when 3 ranks take 2 each: idle threads sleep instead of spinning.
+export OMP_WAIT_POLICY=PASSIVE
+export DEMCRETE_CACHE=${DEMCRETE_CACHE:-$SRC/cache/packings}
+on_ranks() {  # ranks threads out args...
+  local ranks=$1 threads=$2 out=$3
+  shift 3
+  mpirun -np "$ranks" "$DEMCRETE" run "$@" --out "$out" --threads "$threads" --quiet --set simulation.vtk_every=-1
+}
+same_as() {  # reference_dir dir what
+  cmp "$1/final.csv" "$2/final.csv" || fail "$3: final.csv differs from 1 rank x 1 thread"
+  cmp "$1/series.csv" "$2/series.csv" || fail "$3: series.csv differs from 1 rank x 1 thread"
+}
+passed=0
+
+# A bonded block of 13,500 DEs: 7 blocks of 2,048 DEs to share out.
+sed -e 's/fcc_block_m = \[0.06, 0.06, 0.06\]/fcc_block_m = [0.22, 0.22, 0.22]/' -e 's/0.062/0.222/' \
+  "$SRC/tests/data/bonded-block.toml" > "$WORK/block.toml"
+block_args=("$WORK/block.toml" --set simulation.steps=300 --set simulation.checkpoint_every_steps=0)
+"$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-1x1" --threads 1 --quiet --set simulation.vtk_every=-1
+grep -q '"n_particles": 13500' "$WORK/block-1x1/summary.json" || fail "the block is not of 13,500 DEs"
+for ranks in 1 2 3; do
+  for threads in 1 2; do
+    [ "$ranks$threads" = 11 ] && continue
+    on_ranks "$ranks" "$threads" "$WORK/block-${ranks}x$threads" "${block_args[@]}"
+    same_as "$WORK/block-1x1" "$WORK/block-${ranks}x$threads" "block, $ranks ranks x $threads threads"
+  done
+done
+grep -q '"ranks": 3' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 3 ranks"
+grep -q '"threads": 2' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 2 threads"
+[ -z "$(find "$WORK/block-2x1" -name '*.h5')" ] || fail "a checkpoint was written with checkpoints off"
+passed=$((passed + 1))
+
+# The uniaxial test (2,338 DEs: one block of 2,048 on a rank, the rest on another; a third rank has none).
+uni_args=("$SRC/examples/uniaxial.toml" --set simulation.steps=1500)
+on_ranks 1 1 "$WORK/uni-1x1" "${uni_args[@]}"
+for rt in "2 1" "3 2"; do
+  set -- $rt
+  on_ranks "$1" "$2" "$WORK/uni-$1x$2" "${uni_args[@]}"
+  same_as "$WORK/uni-1x1" "$WORK/uni-$1x$2" "uniaxial, $1 ranks x $2 threads"
+done
+passed=$((passed + 1))
+
+# 0.5 ms of the reference impact (39,023 DEs).
+ref_args=("$SRC/examples/impact-reference.toml" --set simulation.duration_s=0.0005)
+on_ranks 1 2 "$WORK/ref-1x2" "${ref_args[@]}"
+for rt in "2 1" "3 1"; do
+  set -- $rt
+  on_ranks "$1" "$2" "$WORK/ref-$1x$2" "${ref_args[@]}"
+  same_as "$WORK/ref-1x2" "$WORK/ref-$1x$2" "reference impact, $1 ranks x $2 threads"
+  cmp "$WORK/ref-1x2/damage.csv" "$WORK/ref-$1x$2/damage.csv" || fail "reference impact: damage.csv differs"
+done
+passed=$((passed + 1))
+
+# Stopped by SIGTERM on 2 ranks, continued on 1 and on 3: the bits of a run never stopped.
+# The signal goes to one rank alone (the last started), as a rank's process may get it:
+# the ranks agree on it after the step and all stop there.
+long_args=("$WORK/block.toml" --set simulation.steps=3000 --set simulation.checkpoint_every_steps=100)
+"$DEMCRETE" run "${long_args[@]}" --out "$WORK/whole" --threads 1 --quiet --set simulation.vtk_every=-1
+mpirun -np 2 "$DEMCRETE" run "${long_args[@]}" --out "$WORK/stopped" --threads 1 --quiet --set simulation.vtk_every=-1 \
+  < /dev/null &
+pid=$!
+rank_pid=""
+for _ in $(seq 3000); do
+  rank_pid=$(pgrep -P "$pid" | tail -1 || true)
+  [ "$(pgrep -P "$pid" | wc -l)" -ge 2 ] && break
+  sleep 0.01
+done
+[ -n "$rank_pid" ] || fail "no rank process found under mpirun"
+signal_mid_run TERM "$rank_pid" "$WORK/stopped" "$WORK/whole/series.csv"
+status=0
+wait "$pid" || status=$?
+[ "$status" -ne 0 ] || fail "the stopped run exited 0"
+grep -q '"completed": false' "$WORK/stopped/summary.json" || fail "the stopped run's summary does not say so"
+cp -r "$WORK/stopped" "$WORK/stopped-3"
+"$DEMCRETE" run --restart "$WORK/stopped" --threads 1 --quiet || fail "restart on 1 rank"
+mpirun -np 3 "$DEMCRETE" run --restart "$WORK/stopped-3" --threads 1 --quiet || fail "restart on 3 ranks"
+same_as "$WORK/whole" "$WORK/stopped" "stopped on 2 ranks, continued on 1"
+same_as "$WORK/whole" "$WORK/stopped-3" "stopped on 2 ranks, continued on 3"
+passed=$((passed + 1))
+
+# Bad input on 2 ranks: one line first, exit 2, nothing left behind by the other rank.
+status=0
+mpirun -np 2 "$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-1x1" --quiet 2> "$WORK/err.txt" || status=$?
+[ "$status" -eq 2 ] || fail "a refused folder on 2 ranks: exit $status, not 2"
+head -1 "$WORK/err.txt" | grep -q "^error: $WORK/block-1x1:0: output folder exists" || fail "first line: $(head -1 "$WORK/err.txt")"
+status=0
+mpirun -np 2 "$DEMCRETE" sweep "$WORK/block.toml" --vary simulation.steps=1,2 --out "$WORK/sweep" 2> "$WORK/err.txt" || status=$?
+[ "$status" -eq 2 ] || fail "a sweep on 2 ranks: exit $status, not 2"
+grep -q "^error: command line:0: only \`demcrete run\` runs on several MPI ranks" "$WORK/err.txt" || fail "sweep on 2 ranks: $(head -1 "$WORK/err.txt")"
+[ ! -e "$WORK/sweep" ] || fail "the refused sweep wrote its folder"
+passed=$((passed + 1))
+echo "$passed passed, 0 failed"
