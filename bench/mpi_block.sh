@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The bonded block on 2 MPI ranks of 1 thread against 1 rank of 2 threads, alternated:
+# particle-steps/s of each (the step loop's rate, summary.json), the median ratio,
+# the bytes the ranks share per step, and whether final.csv is identical.
+# usage: bench/mpi_block.sh [N=320000] [STEPS=200] [REPEATS=3]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+n=${1:-320000}
+steps=${2:-200}
+repeats=${3:-3}
+demcrete=${DEMCRETE:-$root/build/app/demcrete}
+make_block=${MAKE_BLOCK:-$root/../shared/bench/make_block.py}
+python=${PYTHON:-/usr/bin/python3}
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+echo "date: $(date -I)  machine: $(nproc) cores  DEs: $n  steps: $steps  binary: $demcrete"
+"$python" "$make_block" "$n" "$work/block.csv" > /dev/null
+cat > "$work/block.toml" <<TOML
+[simulation]
+type = "free"
+steps = $steps
+cohesive = true
+damping = 0.1
+vtk_every = -1
+series_every = $steps
+[particles]
+file = "block.csv"
+[concrete]
+interaction_range = 1.5
+TOML
+for r in $(seq "$repeats"); do
+  "$demcrete" run "$work/block.toml" --out "$work/threads-$r" --threads 2 --quiet > /dev/null
+  mpirun -np 2 "$demcrete" run "$work/block.toml" --out "$work/ranks-$r" --threads 1 --quiet > /dev/null
+done
+"$python" - "$work" "$repeats" <<'PY'
+import filecmp, json, statistics, sys
+w, repeats = sys.argv[1], int(sys.argv[2])
+rate = lambda d: json.load(open(f"{w}/{d}/summary.json"))["particle_steps_per_s"]
+s = json.load(open(f"{w}/threads-1/summary.json"))
+n, links = s["n_particles"], s["n_links_initial"]
+threads = [rate(f"threads-{r}") for r in range(1, repeats + 1)]
+ranks = [rate(f"ranks-{r}") for r in range(1, repeats + 1)]
+ratios = [b / a for a, b in zip(threads, ranks)]
+same = all(filecmp.cmp(f"{w}/threads-1/final.csv", f"{w}/ranks-{r}/final.csv", shallow=False) for r in range(1, repeats + 1))
+# Each step every rank receives the other's half of the DE kinematics (72 B a DE), forces
+# (48 B), block sums, and the interactions at their border (88 B each); a sample, the whole
+# store's other half (84 B an interaction).
+print(f"{n} DEs, {links} links; 1 rank x 2 threads: " + ", ".join(f"{x:.3e}" for x in threads))
+print(f"2 ranks x 1 thread: " + ", ".join(f"{x:.3e}" for x in ranks) + " particle-steps/s")
+print(f"ratio 2 ranks / 2 threads: " + ", ".join(f"{x:.3f}" for x in ratios) + f"; median {statistics.median(ratios):.3f}")
+print(f"shared per step and rank: {0.5 * n * 120 / 1e6:.1f} MB of DE state; final.csv identical: {'yes' if same else 'NO'}")
+PY
