@@ -35,6 +35,7 @@ void Simulation::mark_body_build() {
 }
 
 void Simulation::rebuild_body_contacts() {
+  share_all_kinematics();  // the search reads every DE's position (on several ranks)
   // Candidates: DEs within their radius plus the skin of a wall or body; the
   // shear history of contacts that persist is carried over.
   std::vector<BodyContact> next;

@@ -134,7 +134,6 @@ void Simulation::step() {
     share_interaction_state();      // core/decomposition.cpp
     compute_body_contact_forces();  // core/body_contacts.cpp
     gather_forces();                // core/force_loop.cpp
-    share_forces();
     first_evaluation_ = false;
   }
   {

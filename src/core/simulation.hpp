@@ -84,9 +84,16 @@ class Simulation {
   // point of the run (the run loop does before each sample, snapshot and
   // checkpoint). Nothing to do on one rank.
   void share_state();
-  // The interactions between two ranks' DEs at the last assignment of the shares
-  // (0 on one rank): what each step shares of the store.
+  // The same for the DEs alone (positions, velocities, spins, forces and torques):
+  // between samples a rank's copy of another rank's DE is up to date only if it
+  // reads it in the step. For a scenario that reads DEs after every step.
+  void share_des();
+  // At the last assignment of the shares (0 on one rank): the interactions
+  // between two ranks' DEs, and the DEs another rank reads in the step (the ends
+  // of those interactions, and the DEs touching a wall or body): what each step
+  // shares.
   std::size_t border_interaction_count() const { return border_interactions_.size(); }
+  std::size_t border_de_count() const { return border_des_.size(); }
   // Elastic energy at the current positions, from scratch (used at t = 0).
   double compute_elastic_energy() const;
   // Bytes of the per-step arrays beyond the particle and interaction stores
@@ -134,7 +141,6 @@ class Simulation {
   // rank they do nothing.
   void assign_ranks();
   void share_interaction_state();
-  void share_forces();
   void share_kinematics();
   std::size_t rank_begin() const { return rank_des_.empty() ? 0 : rank_des_[rank_]; }
   std::size_t rank_end() const { return rank_des_.empty() ? particles.size() : rank_des_[rank_ + 1]; }
@@ -167,7 +173,16 @@ class Simulation {
   // other rank's gather needs them.
   std::vector<Index> border_interactions_;
   std::vector<std::size_t> border_begin_;
-  bool state_shared_ = true;  // every rank's interactions copied here since the last step
+  // The DEs another rank reads in the step, each rank's in increasing order after
+  // the other's, and where each rank's begin; set again when a wall's or body's
+  // contact list is built.
+  std::vector<Index> border_des_;
+  std::vector<std::size_t> border_des_begin_;
+  std::int64_t border_des_at_ = -1;  // body_rebuild_count + rebuild_count at that build
+  // Every rank's interactions, DE forces and torques, and DE positions,
+  // velocities and spins copied here since the last step.
+  bool state_shared_ = true, forces_shared_ = true, kinematics_shared_ = true;
+  void share_all_kinematics();
   std::int64_t ranks_assigned_at_ = -1;  // rebuild_count at the assignment
   // DE p is frozen: fully fixed with no velocity and no spin (it does not move).
   // Read from the DE arrays when needed (few interactions ask: a slab's clamped

@@ -135,7 +135,10 @@ nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, c
   j["simulated_time_s"] = sim.time;
   j["threads"] = omp_get_max_threads();  // per rank
   j["ranks"] = comm::ranks();
-  if (comm::ranks() > 1) j["border_interactions"] = sim.border_interaction_count();
+  if (comm::ranks() > 1) {
+    j["border_interactions"] = sim.border_interaction_count();
+    j["border_des"] = sim.border_de_count();
+  }
   j["wall_s"] = loop.wall_s;
   j["particle_steps_per_s"] =
       loop.wall_s > 0 ? static_cast<double>(n) * static_cast<double>(loop.session_steps) / loop.wall_s : 0.0;

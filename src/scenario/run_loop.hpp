@@ -48,6 +48,9 @@ struct LoopControl {
   std::function<bool(Simulation&, std::string& reason)> stop;
   // Called after each step, before the stop test (e.g. to write sections at given times).
   std::function<void(const Simulation&)> observe;
+  // observe or stop reads DEs (positions, forces) after every step: on several MPI
+  // ranks, every rank's are then copied to every rank first (Simulation::share_des).
+  bool hooks_read_des = false;
   // Extra per-DE fields for the VTK snapshots (e.g. damage).
   std::function<std::vector<struct VtkField>(const Simulation&)> particle_fields;
   // The scenario's own run state (what observe and stop accumulate), by name,

@@ -260,6 +260,7 @@ std::int64_t RunSession::advance(std::int64_t steps) {
     }
     const bool last = s == control_.steps;
     bool stop = false;
+    if (control_.hooks_read_des) sim_.share_des();
     if (control_.observe) control_.observe(sim_);
     if (control_.stop) stop = control_.stop(sim_, result_.stop_reason);
     if (s % control_.series_every == 0 || last || stop) sample();

@@ -214,6 +214,7 @@ class UniaxialRun : public PreparedRun {
         {"volumetric_strain", [this](const Simulation&) { return axial_strain() - 2.0 * lateral_strain(); }},
     };
     add_standard_outputs(control, true);
+    control.hooks_read_des = true;  // the platens' forces, the gauges' positions
     control.stop = [this](Simulation& s, std::string& reason) {
       const double strain = axial_strain(), stress = axial_stress();
       strain_.push_back(strain);
