@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The bonded block on 2 MPI ranks of 1 thread against 1 rank of 2 threads, alternated:
 # particle-steps/s of each (the step loop's rate, summary.json), the median ratio,
-# the bytes the ranks share per step, and whether final.csv is identical.
+# what the ranks share per step (the DEs and interactions at the borders of their
+# shares), and whether final.csv is identical.
 # usage: bench/mpi_block.sh [N=320000] [STEPS=200] [REPEATS=3]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -43,11 +44,14 @@ threads = [rate(f"threads-{r}") for r in range(1, repeats + 1)]
 ranks = [rate(f"ranks-{r}") for r in range(1, repeats + 1)]
 ratios = [b / a for a, b in zip(threads, ranks)]
 same = all(filecmp.cmp(f"{w}/threads-1/final.csv", f"{w}/ranks-{r}/final.csv", shallow=False) for r in range(1, repeats + 1))
-# Each step every rank receives the other's half of the DE kinematics (72 B a DE), forces
-# (48 B), block sums, and the interactions at their border (88 B each); a sample, the whole
-# store's other half (84 B an interaction).
-print(f"{n} DEs, {links} links; 1 rank x 2 threads: " + ", ".join(f"{x:.3e}" for x in threads))
+# Each step every rank receives the DEs at the others' borders (positions, velocities,
+# spins: 72 B each) and the interactions at their borders (88 B each), and the block sums.
+r = json.load(open(f"{w}/ranks-1/summary.json"))
+des, inter = r["border_des"], r["border_interactions"]
 print(f"2 ranks x 1 thread: " + ", ".join(f"{x:.3e}" for x in ranks) + " particle-steps/s")
+print(f"1 rank x 2 threads: " + ", ".join(f"{x:.3e}" for x in threads))
 print(f"ratio 2 ranks / 2 threads: " + ", ".join(f"{x:.3f}" for x in ratios) + f"; median {statistics.median(ratios):.3f}")
-print(f"shared per step and rank: {0.5 * n * 120 / 1e6:.1f} MB of DE state; final.csv identical: {'yes' if same else 'NO'}")
+print(f"{n} DEs, {links} links; at the borders {des} DEs and {inter} interactions: "
+      f"{(72 * des + 88 * inter) / 1e6:.2f} MB shared a step (against {120 * n / 1e6:.1f} MB of all DEs' "
+      f"kinematics and forces); final.csv identical: {'yes' if same else 'NO'}")
 PY
