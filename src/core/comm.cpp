@@ -22,8 +22,6 @@ bool started() {
 }
 }  // namespace
 
-bool built_with_mpi() { return true; }
-
 int rank() {
   if (!started()) return 0;
   int r = 0;
@@ -92,7 +90,6 @@ int max_over_ranks(int value) {
 
 #else
 
-bool built_with_mpi() { return false; }
 void start(int&, char**&) {}
 void finish(int status) { std::exit(status); }
 int rank() { return 0; }

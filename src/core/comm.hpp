@@ -1,6 +1,7 @@
 // The processes of one run (MPI ranks; docs/parallel.md). Built without MPI, or
 // with MPI not initialised (the tests, the Python module), there is one rank and
-// every call below does nothing. Only `demcrete run` starts MPI (app/main.cpp).
+// every call below does nothing. Only the program starts MPI (app/main.cpp),
+// under a launcher, and then only `demcrete run` goes on.
 #pragma once
 #include <cstddef>
 #include <vector>
@@ -10,13 +11,11 @@ namespace demcrete::comm {
 // This process's rank and the number of ranks (0 and 1 without MPI).
 int rank();
 int ranks();
-// Whether this build can run on several ranks.
-bool built_with_mpi();
 
 // Every rank holds an array of `element_bytes`-byte elements, the same length on
 // all of them, and has written its own piece [begin[r], begin[r + 1]) (r its rank;
 // begin has ranks() + 1 non-decreasing entries, begin[0] = 0): afterwards every
-// rank holds every piece, copied bit for bit.
+// rank holds every piece, copied bit for bit (as bytes: T holds no pointers).
 void share_pieces(void* data, std::size_t element_bytes, const std::vector<std::size_t>& begin);
 
 template <class T>
