@@ -7,6 +7,7 @@
 // rank nothing here does anything.
 #include <algorithm>
 #include <cstdint>
+#include <utility>
 
 #include "core/comm.hpp"
 #include "core/parallel.hpp"
@@ -20,13 +21,41 @@ namespace {
 struct BorderState {
   LinkHistory history;
   double normal_force;
-  double shear[3], moment[3];
+  Vec3 shear, moment;
 };
 
 // What the step reads of another rank's DE.
 struct BorderDe {
-  double position[3], velocity[3], angular_velocity[3];
+  Vec3 position, velocity, angular_velocity;
 };
+
+// items[begin[r] .. begin[r + 1]) are rank r's: this rank packs its own into a
+// Record each (pack(item, record)), every rank receives every rank's, and the
+// others' are written back (unpack(item, record)).
+template <class Record, class Pack, class Unpack>
+void share_border(const std::vector<Index>& items, const std::vector<std::size_t>& begin, int rank, Pack&& pack,
+                  Unpack&& unpack) {
+  std::vector<Record> records(items.size());
+  for (std::size_t e = begin[rank]; e < begin[rank + 1]; ++e) pack(items[e], records[e]);
+  comm::share_pieces(records, begin);
+  for (std::size_t e = 0; e < begin[rank]; ++e) unpack(items[e], records[e]);
+  for (std::size_t e = begin[rank + 1]; e < items.size(); ++e) unpack(items[e], records[e]);
+}
+
+// For each rank r in turn, the indices i in range(r) (a pair lo, hi) for which
+// keep(r, i), into `items`, rank r's from begin[r] (ranks + 1 entries).
+template <class Range, class Keep>
+void list_by_rank(int ranks, Range&& range, Keep&& keep, std::vector<Index>& items, std::vector<std::size_t>& begin) {
+  items.clear();
+  begin.assign(ranks + 1, 0);
+  for (int r = 0; r < ranks; ++r) {
+    begin[r] = items.size();
+    const auto [lo, hi] = range(r);
+    for (std::size_t i = lo; i < hi; ++i)
+      if (keep(r, i)) items.push_back(static_cast<Index>(i));
+  }
+  begin[ranks] = items.size();
+}
 
 }  // namespace
 
@@ -62,14 +91,10 @@ void Simulation::assign_ranks() {
     }
     ranks_assigned_at_ = rebuild_count;
     // The border: the interactions whose `second` another rank steps.
-    border_interactions_.clear();
-    border_begin_.assign(ranks + 1, 0);
-    for (int r = 0; r < ranks; ++r) {
-      border_begin_[r] = border_interactions_.size();
-      for (Index k = s.first_offset[rank_des_[r]]; k < s.first_offset[rank_des_[r + 1]]; ++k)
-        if (owner(s.second[k]) != r) border_interactions_.push_back(k);
-    }
-    border_begin_[ranks] = border_interactions_.size();
+    list_by_rank(
+        ranks,
+        [&](int r) { return std::pair<std::size_t, std::size_t>(s.first_offset[rank_des_[r]], s.first_offset[rank_des_[r + 1]]); },
+        [&](int r, std::size_t k) { return owner(s.second[k]) != r; }, border_interactions_, border_begin_);
     border_des_at_ = -1;
   }
   if (border_des_at_ == rebuild_count + body_rebuild_count) return;
@@ -79,14 +104,9 @@ void Simulation::assign_ranks() {
   std::vector<std::uint8_t> read_elsewhere(n, 0);
   for (Index k : border_interactions_) read_elsewhere[s.first[k]] = read_elsewhere[s.second[k]] = 1;
   for (const BodyContact& bc : body_contacts) read_elsewhere[bc.particle] = 1;
-  border_des_.clear();
-  border_des_begin_.assign(ranks + 1, 0);
-  for (int r = 0; r < ranks; ++r) {
-    border_des_begin_[r] = border_des_.size();
-    for (std::size_t p = rank_des_[r]; p < rank_des_[r + 1]; ++p)
-      if (read_elsewhere[p]) border_des_.push_back(static_cast<Index>(p));
-  }
-  border_des_begin_[ranks] = border_des_.size();
+  list_by_rank(
+      ranks, [&](int r) { return std::pair<std::size_t, std::size_t>(rank_des_[r], rank_des_[r + 1]); },
+      [&](int, std::size_t p) { return read_elsewhere[p] != 0; }, border_des_, border_des_begin_);
   border_des_at_ = rebuild_count + body_rebuild_count;
 }
 
@@ -96,25 +116,15 @@ void Simulation::share_interaction_state() {
   // gather of the others' DEs needs those at the border, copied here. The rest
   // is copied only when the whole store is read (share_state).
   InteractionStore& s = interactions;
-  std::vector<BorderState> border(border_interactions_.size());
-  for (std::size_t e = border_begin_[rank_]; e < border_begin_[rank_ + 1]; ++e) {
-    const Index k = border_interactions_[e];
-    BorderState& b = border[e];
-    b.history = s.history[k];
-    b.normal_force = s.normal_force[k];
-    for (int a = 0; a < 3; ++a) b.shear[a] = s.shear_force[k][a], b.moment[a] = s.moment[k][a];
-  }
-  comm::share_pieces(border, border_begin_);
-  for (std::size_t e = 0; e < border.size(); ++e) {
-    if (e == border_begin_[rank_]) e = border_begin_[rank_ + 1];  // its own
-    if (e >= border.size()) break;
-    const Index k = border_interactions_[e];
-    const BorderState& b = border[e];
-    s.history[k] = b.history;
-    s.normal_force[k] = b.normal_force;
-    s.shear_force[k] = Vec3(b.shear[0], b.shear[1], b.shear[2]);
-    s.moment[k] = Vec3(b.moment[0], b.moment[1], b.moment[2]);
-  }
+  share_border<BorderState>(
+      border_interactions_, border_begin_, rank_,
+      [&](Index k, BorderState& b) { b = {s.history[k], s.normal_force[k], s.shear_force[k], s.moment[k]}; },
+      [&](Index k, const BorderState& b) {
+        s.history[k] = b.history;
+        s.normal_force[k] = b.normal_force;
+        s.shear_force[k] = b.shear;
+        s.moment[k] = b.moment;
+      });
   state_shared_ = forces_shared_ = false;  // the gather is still to come
 }
 
@@ -122,23 +132,14 @@ void Simulation::share_kinematics() {
   if (rank_des_.empty()) return;
   // After the integration: the kinematics of the DEs another rank reads next step.
   ParticleStore& P = particles;
-  std::vector<BorderDe> border(border_des_.size());
-  for (std::size_t e = border_des_begin_[rank_]; e < border_des_begin_[rank_ + 1]; ++e) {
-    const Index p = border_des_[e];
-    for (int a = 0; a < 3; ++a)
-      border[e].position[a] = P.position[p][a], border[e].velocity[a] = P.velocity[p][a],
-      border[e].angular_velocity[a] = P.angular_velocity[p][a];
-  }
-  comm::share_pieces(border, border_des_begin_);
-  for (std::size_t e = 0; e < border.size(); ++e) {
-    if (e == border_des_begin_[rank_]) e = border_des_begin_[rank_ + 1];  // its own
-    if (e >= border.size()) break;
-    const Index p = border_des_[e];
-    const BorderDe& b = border[e];
-    P.position[p] = Vec3(b.position[0], b.position[1], b.position[2]);
-    P.velocity[p] = Vec3(b.velocity[0], b.velocity[1], b.velocity[2]);
-    P.angular_velocity[p] = Vec3(b.angular_velocity[0], b.angular_velocity[1], b.angular_velocity[2]);
-  }
+  share_border<BorderDe>(
+      border_des_, border_des_begin_, rank_,
+      [&](Index p, BorderDe& b) { b = {P.position[p], P.velocity[p], P.angular_velocity[p]}; },
+      [&](Index p, const BorderDe& b) {
+        P.position[p] = b.position;
+        P.velocity[p] = b.velocity;
+        P.angular_velocity[p] = b.angular_velocity;
+      });
   kinematics_shared_ = false;
 }
 

@@ -267,13 +267,17 @@ std::int64_t RunSession::advance(std::int64_t steps) {
     if (vtk && (s % control_.vtk_every == 0 || last || stop)) snapshot();
     stop_if_diverged();  // before any checkpoint: a checkpoint never holds a diverged state
     // A checkpoint after a whole step (none after the last: the run is complete).
-    // On several ranks every rank checkpoints and stops after the same step.
-    const int signal = comm::max_over_ranks(interrupt_signal());
+    const int signal_here = interrupt_signal();  // read once: a signal may come at any moment
+    const bool due_here = signal_here != 0 ||
+                          (sp.checkpoint_every_steps > 0 && s % sp.checkpoint_every_steps == 0) ||
+                          (sp.checkpoint_every_s > 0.0 && omp_get_wtime() - last_checkpoint_ >= sp.checkpoint_every_s);
+    // On several ranks every rank checkpoints and stops after the same step: one
+    // reduction of 2 x signal + due (a signal makes a checkpoint due, so the
+    // largest value carries the largest signal, and the due bit of any rank).
+    const int agreed = comm::max_over_ranks(2 * signal_here + (due_here ? 1 : 0));
+    const int signal = agreed / 2;
     if (signal != 0) note_interrupt(signal);
-    const bool due = comm::max_over_ranks(signal != 0 ||
-                                          (sp.checkpoint_every_steps > 0 && s % sp.checkpoint_every_steps == 0) ||
-                                          (sp.checkpoint_every_s > 0.0 &&
-                                           omp_get_wtime() - last_checkpoint_ >= sp.checkpoint_every_s)) != 0;
+    const bool due = signal != 0 || (agreed & 1) != 0;
     if (due && !last && !stop) checkpoint();
     if (signal != 0 && !last && !stop) {
       result_.interrupted_by = signal;
