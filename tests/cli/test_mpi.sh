@@ -14,9 +14,21 @@ on_ranks() {  # ranks threads out args...
   mpirun -np "$ranks" "$DEMCRETE" run "$@" --out "$out" --threads "$threads" --quiet --set simulation.vtk_every=-1
 }
 same_as() {  # reference_dir dir what
-  cmp "$1/final.csv" "$2/final.csv" || fail "$3: final.csv differs from 1 rank x 1 thread"
-  cmp "$1/series.csv" "$2/series.csv" || fail "$3: series.csv differs from 1 rank x 1 thread"
+  cmp "$1/final.csv" "$2/final.csv" || fail "$3: final.csv differs from one rank's"
+  cmp "$1/series.csv" "$2/series.csv" || fail "$3: series.csv differs from one rank's"
 }
+# Runs NAME on each RANKSxTHREADS pair, and compares it with the one-rank REFERENCE (and FILES).
+check_on() {  # name reference files pairs args...
+  local name=$1 reference=$2 files=$3 pairs=$4 f ranks threads
+  shift 4
+  for pair in $pairs; do
+    ranks=${pair%x*} threads=${pair#*x}
+    on_ranks "$ranks" "$threads" "$WORK/$name-$pair" "$@"
+    same_as "$reference" "$WORK/$name-$pair" "$name, $ranks ranks x $threads threads"
+    for f in $files; do cmp "$reference/$f" "$WORK/$name-$pair/$f" || fail "$name: $f differs"; done
+  done
+}
+
 passed=0
 
 # A bonded block of 13,500 DEs: 7 blocks of 2,048 DEs to share out.
@@ -25,13 +37,7 @@ sed -e 's/fcc_block_m = \[0.06, 0.06, 0.06\]/fcc_block_m = [0.22, 0.22, 0.22]/' 
 block_args=("$WORK/block.toml" --set simulation.steps=300 --set simulation.checkpoint_every_steps=0)
 "$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-1x1" --threads 1 --quiet --set simulation.vtk_every=-1
 grep -q '"n_particles": 13500' "$WORK/block-1x1/summary.json" || fail "the block is not of 13,500 DEs"
-for ranks in 1 2 3; do
-  for threads in 1 2; do
-    [ "$ranks$threads" = 11 ] && continue
-    on_ranks "$ranks" "$threads" "$WORK/block-${ranks}x$threads" "${block_args[@]}"
-    same_as "$WORK/block-1x1" "$WORK/block-${ranks}x$threads" "block, $ranks ranks x $threads threads"
-  done
-done
+check_on block "$WORK/block-1x1" "" "1x2 2x1 2x2 3x1 3x2" "${block_args[@]}"
 grep -q '"ranks": 3' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 3 ranks"
 grep -q '"threads": 2' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 2 threads"
 [ -z "$(find "$WORK/block-2x1" -name '*.h5')" ] || fail "a checkpoint was written with checkpoints off"
@@ -40,22 +46,13 @@ passed=$((passed + 1))
 # The uniaxial test (2,338 DEs: one block of 2,048 on a rank, the rest on another; a third rank has none).
 uni_args=("$SRC/examples/uniaxial.toml" --set simulation.steps=1500)
 on_ranks 1 1 "$WORK/uni-1x1" "${uni_args[@]}"
-for rt in "2 1" "3 2"; do
-  set -- $rt
-  on_ranks "$1" "$2" "$WORK/uni-$1x$2" "${uni_args[@]}"
-  same_as "$WORK/uni-1x1" "$WORK/uni-$1x$2" "uniaxial, $1 ranks x $2 threads"
-done
+check_on uniaxial "$WORK/uni-1x1" "" "2x1 3x2" "${uni_args[@]}"
 passed=$((passed + 1))
 
 # 0.5 ms of the reference impact (39,023 DEs).
 ref_args=("$SRC/examples/impact-reference.toml" --set simulation.duration_s=0.0005)
 on_ranks 1 2 "$WORK/ref-1x2" "${ref_args[@]}"
-for rt in "2 1" "3 1"; do
-  set -- $rt
-  on_ranks "$1" "$2" "$WORK/ref-$1x$2" "${ref_args[@]}"
-  same_as "$WORK/ref-1x2" "$WORK/ref-$1x$2" "reference impact, $1 ranks x $2 threads"
-  cmp "$WORK/ref-1x2/damage.csv" "$WORK/ref-$1x$2/damage.csv" || fail "reference impact: damage.csv differs"
-done
+check_on reference "$WORK/ref-1x2" damage.csv "2x1 3x1" "${ref_args[@]}"
 passed=$((passed + 1))
 
 # Stopped by SIGTERM on 2 ranks, continued on 1 and on 3: the bits of a run never stopped.
