@@ -15,21 +15,9 @@ python=${PYTHON:-/usr/bin/python3}
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+source "$root/bench/block_scenario.sh"
 echo "date: $(date -I)  machine: $(nproc) cores  DEs: $n  steps: $steps  binary: $demcrete"
-"$python" "$make_block" "$n" "$work/block.csv" > /dev/null
-cat > "$work/block.toml" <<TOML
-[simulation]
-type = "free"
-steps = $steps
-cohesive = true
-damping = 0.1
-vtk_every = -1
-series_every = $steps
-[particles]
-file = "block.csv"
-[concrete]
-interaction_range = 1.5
-TOML
+write_block_scenario "$python" "$make_block" "$n" "$work" "$steps" "$steps"
 for r in $(seq "$repeats"); do
   "$demcrete" run "$work/block.toml" --out "$work/threads-$r" --threads 2 --quiet > /dev/null
   mpirun -np 2 "$demcrete" run "$work/block.toml" --out "$work/ranks-$r" --threads 1 --quiet > /dev/null

@@ -12,22 +12,10 @@ make_block=${MAKE_BLOCK:-$root/../shared/bench/make_block.py}
 python=${PYTHON:-/usr/bin/python3}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+source "$root/bench/block_scenario.sh"
 echo "date: $(date -I)  machine: $(nproc) cores  steps: $steps  binary: $demcrete"
 for n in $sizes; do
-  "$python" "$make_block" "$n" "$work/block.csv" > /dev/null
-  cat > "$work/block.toml" <<TOML
-[simulation]
-type = "free"
-steps = $steps
-cohesive = true
-damping = 0.1
-vtk_every = -1
-series_every = $steps
-[particles]
-file = "block.csv"
-[concrete]
-interaction_range = 1.5
-TOML
+  write_block_scenario "$python" "$make_block" "$n" "$work" "$steps" "$steps"
   for t in 1 2; do
     rm -rf "$work/t$t"
     /usr/bin/time -v "$demcrete" run "$work/block.toml" --out "$work/t$t" --threads "$t" --quiet 2> "$work/time$t.txt" > /dev/null

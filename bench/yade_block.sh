@@ -16,20 +16,9 @@ demcrete=${DEMCRETE:-$root/build/app/demcrete}
 command -v yade > /dev/null || { echo "yade is not installed: apt-get install -y yade" >&2; exit 1; }
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-python3 "$shared/make_block.py" "$n" "$work/block.csv" > /dev/null
-cat > "$work/block.toml" <<TOML
-[simulation]
-type = "free"
-steps = $steps
-cohesive = true
-damping = 0.1
-vtk_every = -1
-series_every = 100       # series rows (link statistics, a serial pass) every 100 steps, not every step
-[particles]
-file = "block.csv"
-[concrete]
-interaction_range = 1.5
-TOML
+source "$root/bench/block_scenario.sh"
+# Series rows (link statistics, a serial pass) every 100 steps, not every step.
+write_block_scenario python3 "$shared/make_block.py" "$n" "$work" "$steps" 100
 echo "date: $(date -I)  machine: $(nproc) cores  block: $n target DEs, $steps steps"
 for t in $threads; do
   : > "$work/ratios$t"
