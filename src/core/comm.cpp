@@ -55,6 +55,31 @@ void share_pieces(void* data, std::size_t element_bytes, const std::vector<std::
   MPI_Type_free(&element);
 }
 
+void exchange(const std::vector<int>& send_peer, const std::vector<std::size_t>& send_begin, const void* send,
+              const std::vector<int>& recv_peer, const std::vector<std::size_t>& recv_begin, void* recv,
+              std::size_t element_bytes) {
+  if (ranks() <= 1) return;
+  std::vector<MPI_Request> requests;
+  requests.reserve(send_peer.size() + recv_peer.size());
+  const auto bytes = [&](const std::vector<std::size_t>& begin, std::size_t i) {
+    const std::size_t n = (begin[i + 1] - begin[i]) * element_bytes;
+    if (n > static_cast<std::size_t>(INT_MAX)) throw std::length_error("exchange: over 2^31 bytes a message");
+    return static_cast<int>(n);
+  };
+  // The receives first, so that no message waits for its buffer.
+  for (std::size_t i = 0; i < recv_peer.size(); ++i) {
+    requests.emplace_back();
+    MPI_Irecv(static_cast<char*>(recv) + recv_begin[i] * element_bytes, bytes(recv_begin, i), MPI_BYTE, recv_peer[i],
+              0, MPI_COMM_WORLD, &requests.back());
+  }
+  for (std::size_t i = 0; i < send_peer.size(); ++i) {
+    requests.emplace_back();
+    MPI_Isend(static_cast<const char*>(send) + send_begin[i] * element_bytes, bytes(send_begin, i), MPI_BYTE,
+              send_peer[i], 0, MPI_COMM_WORLD, &requests.back());
+  }
+  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+}
+
 void start(int& argc, char**& argv) {
   if (started()) return;
   // Only when a launcher (mpirun, srun) started several ranks: a plain `demcrete
@@ -88,6 +113,12 @@ int max_over_ranks(int value) {
   return result;
 }
 
+void sum_over_ranks(std::vector<unsigned long long>& values) {
+  if (ranks() <= 1 || values.empty()) return;
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_UNSIGNED_LONG_LONG, MPI_SUM,
+                MPI_COMM_WORLD);
+}
+
 #else
 
 void start(int&, char**&) {}
@@ -95,7 +126,10 @@ void finish(int status) { std::exit(status); }
 int rank() { return 0; }
 int ranks() { return 1; }
 void share_pieces(void*, std::size_t, const std::vector<std::size_t>&) {}
+void exchange(const std::vector<int>&, const std::vector<std::size_t>&, const void*, const std::vector<int>&,
+              const std::vector<std::size_t>&, void*, std::size_t) {}
 int max_over_ranks(int value) { return value; }
+void sum_over_ranks(std::vector<unsigned long long>&) {}
 
 #endif
 

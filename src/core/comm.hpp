@@ -23,6 +23,14 @@ void share_pieces(std::vector<T>& v, const std::vector<std::size_t>& begin) {
   if (ranks() > 1) share_pieces(v.data(), sizeof(T), begin);
 }
 
+// Point to point: sends send[send_begin[i] .. send_begin[i + 1]) to rank
+// send_peer[i] and receives recv[recv_begin[i] .. recv_begin[i + 1]) from rank
+// recv_peer[i], in elements of `element_bytes` bytes copied bit for bit; every
+// peer lists this rank with the same count. Returns when all have arrived.
+void exchange(const std::vector<int>& send_peer, const std::vector<std::size_t>& send_begin, const void* send,
+              const std::vector<int>& recv_peer, const std::vector<std::size_t>& recv_begin, void* recv,
+              std::size_t element_bytes);
+
 // Starts MPI (threads funnelled through the main one) when built with it and
 // started by a launcher (mpirun, srun; otherwise one rank without MPI).
 // finish(status) ends the process. On several ranks an internal failure (a
@@ -34,5 +42,8 @@ void start(int& argc, char**& argv);
 
 // The largest of every rank's value (the same on all ranks afterwards).
 int max_over_ranks(int value);
+
+// Each entry summed over the ranks (the same on all ranks afterwards).
+void sum_over_ranks(std::vector<unsigned long long>& values);
 
 }  // namespace demcrete::comm

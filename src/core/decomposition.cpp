@@ -29,32 +29,35 @@ struct BorderDe {
   Vec3 position, velocity, angular_velocity;
 };
 
-// items[begin[r] .. begin[r + 1]) are rank r's: this rank packs its own into a
-// Record each (pack(item, record)), every rank receives every rank's, and the
-// others' are written back (unpack(item, record)).
-template <class Record, class Pack, class Unpack>
-void share_border(const std::vector<Index>& items, const std::vector<std::size_t>& begin, int rank, Pack&& pack,
-                  Unpack&& unpack) {
-  std::vector<Record> records(items.size());
-  for (std::size_t e = begin[rank]; e < begin[rank + 1]; ++e) pack(items[e], records[e]);
-  comm::share_pieces(records, begin);
-  for (std::size_t e = 0; e < begin[rank]; ++e) unpack(items[e], records[e]);
-  for (std::size_t e = begin[rank + 1]; e < items.size(); ++e) unpack(items[e], records[e]);
+// One exchange of a route (Simulation::BorderRoute): this rank packs each item
+// it sends into a Record (pack(item, record)), sends each peer its own, and
+// writes back what it receives (unpack(item, record)).
+template <class Record, class Route, class Pack, class Unpack>
+void share_border(const Route& route, Pack&& pack, Unpack&& unpack) {
+  std::vector<Record> out(route.send_item.size()), in(route.recv_item.size());
+  for (std::size_t e = 0; e < out.size(); ++e) pack(route.send_item[e], out[e]);
+  comm::exchange(route.send_peer, route.send_begin, out.data(), route.recv_peer, route.recv_begin, in.data(),
+                 sizeof(Record));
+  for (std::size_t e = 0; e < in.size(); ++e) unpack(route.recv_item[e], in[e]);
 }
 
-// For each rank r in turn, the indices i in range(r) (a pair lo, hi) for which
-// keep(r, i), into `items`, rank r's from begin[r] (ranks + 1 entries).
-template <class Range, class Keep>
-void list_by_rank(int ranks, Range&& range, Keep&& keep, std::vector<Index>& items, std::vector<std::size_t>& begin) {
-  items.clear();
-  begin.assign(ranks + 1, 0);
-  for (int r = 0; r < ranks; ++r) {
-    begin[r] = items.size();
-    const auto [lo, hi] = range(r);
-    for (std::size_t i = lo; i < hi; ++i)
-      if (keep(r, i)) items.push_back(static_cast<Index>(i));
+// A route's side from (peer, item) pairs, in any order and possibly repeated:
+// the items of each peer once each, peers and items in increasing order.
+void set_side(std::vector<std::pair<int, Index>>& pairs, std::vector<int>& peer, std::vector<std::size_t>& begin,
+              std::vector<Index>& item) {
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  peer.clear();
+  begin.assign(1, 0);
+  item.clear();
+  for (const auto& [r, i] : pairs) {
+    if (peer.empty() || peer.back() != r) {
+      if (!peer.empty()) begin.push_back(item.size());
+      peer.push_back(r);
+    }
+    item.push_back(i);
   }
-  begin[ranks] = items.size();
+  if (!peer.empty()) begin.push_back(item.size());
 }
 
 }  // namespace
@@ -90,24 +93,57 @@ void Simulation::assign_ranks() {
       rank_des_[r] = std::min(n, std::max(rank_des_[r - 1], u * kBlock));
     }
     ranks_assigned_at_ = rebuild_count;
-    // The border: the interactions whose `second` another rank steps.
-    list_by_rank(
-        ranks,
-        [&](int r) { return std::pair<std::size_t, std::size_t>(s.first_offset[rank_des_[r]], s.first_offset[rank_des_[r + 1]]); },
-        [&](int r, std::size_t k) { return owner(s.second[k]) != r; }, border_interactions_, border_begin_);
+    // The border: the interactions between this rank's DEs and another's. Since
+    // first < second, the rank that steps one (it steps `first`) comes before
+    // the rank whose gather reads it (it steps `second`).
+    std::vector<std::pair<int, Index>> to, from;
+    for (std::size_t k = s.first_offset[rank_des_[rank_]]; k < s.first_offset[rank_des_[rank_ + 1]]; ++k)
+      if (const int r = owner(s.second[k]); r != rank_) to.emplace_back(r, static_cast<Index>(k));
+    for (std::size_t p = rank_des_[rank_]; p < rank_des_[rank_ + 1]; ++p)
+      for (std::size_t e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e)
+        if (const Index k = s.second_list[e]; owner(s.first[k]) != rank_) from.emplace_back(owner(s.first[k]), k);
+    BorderRoute& route = border_interactions_;
+    set_side(to, route.send_peer, route.send_begin, route.send_item);
+    set_side(from, route.recv_peer, route.recv_begin, route.recv_item);
     border_des_at_ = -1;
   }
   if (border_des_at_ == rebuild_count + body_rebuild_count) return;
-  // The DEs another rank reads: both ends of a border interaction (the force
-  // loop reads its `second`, the gather its `first`), and every DE touching a
-  // wall or body (every rank computes those contacts).
-  std::vector<std::uint8_t> read_elsewhere(n, 0);
-  for (Index k : border_interactions_) read_elsewhere[s.first[k]] = read_elsewhere[s.second[k]] = 1;
-  for (const BodyContact& bc : body_contacts) read_elsewhere[bc.particle] = 1;
-  list_by_rank(
-      ranks, [&](int r) { return std::pair<std::size_t, std::size_t>(rank_des_[r], rank_des_[r + 1]); },
-      [&](int, std::size_t p) { return read_elsewhere[p] != 0; }, border_des_, border_des_begin_);
+  // The DEs another rank reads: the ends of the border interactions (the force
+  // loop reads `second`, the gather `first`), and every DE touching a wall or
+  // body, which every rank reads (every rank computes those contacts).
+  const BorderRoute& links = border_interactions_;
+  std::vector<std::pair<int, Index>> to, from;
+  for (std::size_t i = 0; i < links.send_peer.size(); ++i)
+    for (std::size_t e = links.send_begin[i]; e < links.send_begin[i + 1]; ++e) {
+      const Index k = links.send_item[e];
+      to.emplace_back(links.send_peer[i], s.first[k]);
+      from.emplace_back(links.send_peer[i], s.second[k]);
+    }
+  for (std::size_t i = 0; i < links.recv_peer.size(); ++i)
+    for (std::size_t e = links.recv_begin[i]; e < links.recv_begin[i + 1]; ++e) {
+      const Index k = links.recv_item[e];
+      to.emplace_back(links.recv_peer[i], s.second[k]);
+      from.emplace_back(links.recv_peer[i], s.first[k]);
+    }
+  for (const BodyContact& bc : body_contacts) {
+    if (const int r = owner(bc.particle); r != rank_) {
+      from.emplace_back(r, bc.particle);
+    } else {
+      for (int d = 0; d < ranks; ++d)
+        if (d != rank_) to.emplace_back(d, bc.particle);
+    }
+  }
+  BorderRoute& route = border_des_;
+  set_side(to, route.send_peer, route.send_begin, route.send_item);
+  set_side(from, route.recv_peer, route.recv_begin, route.recv_item);
   border_des_at_ = rebuild_count + body_rebuild_count;
+  // What a step sends, over all ranks (summary.json).
+  std::vector<unsigned long long> sent = {links.send_item.size(), route.send_item.size(),
+                                          links.send_peer.size() + route.send_peer.size()};
+  comm::sum_over_ranks(sent);
+  border_interaction_records_ = sent[0];
+  border_de_records_ = sent[1];
+  border_messages_ = sent[2];
 }
 
 void Simulation::share_interaction_state() {
@@ -117,7 +153,7 @@ void Simulation::share_interaction_state() {
   // is copied only when the whole store is read (share_state).
   InteractionStore& s = interactions;
   share_border<BorderState>(
-      border_interactions_, border_begin_, rank_,
+      border_interactions_,
       [&](Index k, BorderState& b) { b = {s.history[k], s.normal_force[k], s.shear_force[k], s.moment[k]}; },
       [&](Index k, const BorderState& b) {
         s.history[k] = b.history;
@@ -133,7 +169,7 @@ void Simulation::share_kinematics() {
   // After the integration: the kinematics of the DEs another rank reads next step.
   ParticleStore& P = particles;
   share_border<BorderDe>(
-      border_des_, border_des_begin_, rank_,
+      border_des_,
       [&](Index p, BorderDe& b) { b = {P.position[p], P.velocity[p], P.angular_velocity[p]}; },
       [&](Index p, const BorderDe& b) {
         P.position[p] = b.position;

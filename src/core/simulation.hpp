@@ -88,12 +88,14 @@ class Simulation {
   // between samples a rank's copy of another rank's DE is up to date only if it
   // reads it in the step. For a scenario that reads DEs after every step.
   void share_des();
-  // At the last assignment of the shares (0 on one rank): the interactions
-  // between two ranks' DEs, and the DEs another rank reads in the step (the ends
-  // of those interactions, and the DEs touching a wall or body): what each step
-  // shares.
-  std::size_t border_interaction_count() const { return border_interactions_.size(); }
-  std::size_t border_de_count() const { return border_des_.size(); }
+  // At the last assignment of the shares (0 on one rank), over all ranks: the
+  // interaction records sent in a step (the interactions between two ranks'
+  // DEs), the DE records (the DEs another rank reads in the step, once for each
+  // rank that reads them: the ends of those interactions, and the DEs touching a
+  // wall or body, which every rank reads), and the messages carrying them.
+  std::size_t border_interaction_count() const { return border_interaction_records_; }
+  std::size_t border_de_count() const { return border_de_records_; }
+  std::size_t border_message_count() const { return border_messages_; }
   // Elastic energy at the current positions, from scratch (used at t = 0).
   double compute_elastic_energy() const;
   // Bytes of the per-step arrays beyond the particle and interaction stores
@@ -167,17 +169,22 @@ class Simulation {
   // rank steps a DE changes no bit).
   std::vector<std::size_t> rank_des_;
   int rank_ = 0;
-  // The interactions between two ranks' DEs, each rank's after the other (those
-  // of which it computes the step: its DEs are `first`), in store order, and
-  // where each rank's begin (ranks + 1 entries): what the step shares, since the
-  // other rank's gather needs them.
-  std::vector<Index> border_interactions_;
-  std::vector<std::size_t> border_begin_;
-  // The DEs another rank reads in the step, each rank's in increasing order after
-  // the other's, and where each rank's begin; set again when a wall's or body's
-  // contact list is built.
-  std::vector<Index> border_des_;
-  std::vector<std::size_t> border_des_begin_;
+  // What this rank sends to each other rank after a phase of the step and
+  // receives from each: for each peer, the items (interaction or DE indices) in
+  // increasing order, the order both ends list them in.
+  struct BorderRoute {
+    std::vector<int> send_peer, recv_peer;
+    std::vector<std::size_t> send_begin, recv_begin;  // peers + 1 entries
+    std::vector<Index> send_item, recv_item;
+  };
+  // The interactions between two ranks' DEs, from the rank that steps them (its
+  // DE is `first`) to the one whose gather reads them (it steps `second`).
+  BorderRoute border_interactions_;
+  // The DEs another rank reads in the step, to each rank that reads them; set
+  // again when a wall's or body's contact list is built.
+  BorderRoute border_des_;
+  // Records and messages of one step's two exchanges, over all ranks.
+  std::size_t border_interaction_records_ = 0, border_de_records_ = 0, border_messages_ = 0;
   std::int64_t border_des_at_ = -1;  // body_rebuild_count + rebuild_count at that build
   // Every rank's interactions, DE forces and torques, and DE positions,
   // velocities and spins copied here since the last step.

@@ -138,6 +138,7 @@ nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, c
   if (comm::ranks() > 1) {
     j["border_interactions"] = sim.border_interaction_count();
     j["border_des"] = sim.border_de_count();
+    j["border_messages"] = sim.border_message_count();
   }
   j["wall_s"] = loop.wall_s;
   j["particle_steps_per_s"] =

@@ -1,7 +1,8 @@
-# One run on 1, 2 and 3 MPI ranks, 1 and 2 threads each, gives the same bits
-# (final.csv, series.csv): a bonded block, the uniaxial test and 0.5 ms of the
-# reference impact. A run stopped on 2 ranks restarts on 1 and on 3 to the same
-# bits; a refused folder stops every rank with exit 2 (docs/parallel.md).
+# One run on 1, 2 and 3 MPI ranks, 1 and 2 threads each (and 4 ranks for the
+# block), gives the same bits (final.csv, series.csv): a bonded block, the
+# uniaxial test and 0.5 ms of the reference impact. A run stopped on 2 ranks
+# restarts on 1 and on 3 to the same bits; a refused folder stops every rank
+# with exit 2 (docs/parallel.md).
 source "$(dirname "$0")/common.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
 export OMPI_MCA_rmaps_base_oversubscribe=1
@@ -37,7 +38,7 @@ sed -e 's/fcc_block_m = \[0.06, 0.06, 0.06\]/fcc_block_m = [0.22, 0.22, 0.22]/' 
 block_args=("$WORK/block.toml" --set simulation.steps=300 --set simulation.checkpoint_every_steps=0)
 "$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-1x1" --threads 1 --quiet --set simulation.vtk_every=-1
 grep -q '"n_particles": 13500' "$WORK/block-1x1/summary.json" || fail "the block is not of 13,500 DEs"
-check_on block "$WORK/block-1x1" "" "1x2 2x1 2x2 3x1 3x2" "${block_args[@]}"
+check_on block "$WORK/block-1x1" "" "1x2 2x1 2x2 3x1 3x2 4x1" "${block_args[@]}"
 grep -q '"ranks": 3' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 3 ranks"
 grep -q '"threads": 2' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 2 threads"
 [ -z "$(find "$WORK/block-2x1" -name '*.h5')" ] || fail "a checkpoint was written with checkpoints off"
