@@ -32,8 +32,10 @@ threads = [rate(f"threads-{r}") for r in range(1, repeats + 1)]
 ranks = [rate(f"ranks-{r}") for r in range(1, repeats + 1)]
 ratios = [b / a for a, b in zip(threads, ranks)]
 same = all(filecmp.cmp(f"{w}/threads-1/final.csv", f"{w}/ranks-{r}/final.csv", shallow=False) for r in range(1, repeats + 1))
-# Each step every rank receives the DEs at the others' borders (positions, velocities,
-# spins: 72 B each) and the interactions at their borders (88 B each), and the block sums.
+# Each step each rank sends the other the DEs of its own that the other reads
+# (positions, velocities, spins: 72 B each), rank 0 sends rank 1 the interactions
+# whose `second` rank 1 steps (88 B each), and both share their block sums;
+# summary.json counts the records of both ranks.
 r = json.load(open(f"{w}/ranks-1/summary.json"))
 des, inter = r["border_des"], r["border_interactions"]
 print(f"2 ranks x 1 thread: " + ", ".join(f"{x:.3e}" for x in ranks) + " particle-steps/s")

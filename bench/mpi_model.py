@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""Strong and weak scaling of one run over MPI ranks, modelled from the figures
+measured on this machine (docs/performance.md, "MPI ranks: measured, and
+modelled to 64 nodes"). Prints, for P nodes of one rank each, the time of a step
+split into its parts and the parallel efficiency, for the exchange as it is and
+for the decomposition the next steps give (docs/parallel.md, What this is not yet).
+
+usage: bench/mpi_model.py [DES=2e6]
+"""
+import sys
+
+DES = float(sys.argv[1]) if len(sys.argv) > 1 else 2e6
+
+# Assumed: a node of 16 cores steps 2e7 DEs a second (this machine's 2 cores
+# step 5.3e6 on the 320k block); a network of 10 GB/s and 2 us a message.
+NODE_RATE = 2e7          # particle-steps/s
+BANDWIDTH = 10e9         # B/s
+LATENCY = 2e-6           # s per message
+STEPS_PER_BUILD = 50     # the reference impact: 95 builds in its first 4,400 steps
+
+# Measured (bench/mpi_border.sh 320000 10 "2 4 8 16 32", the block in Morton order):
+# the bytes a rank sends a step, about BORDER_B x m^(2/3) for m DEs a rank
+# (1,863 B at 16 ranks, 1,894 B at 32), and the messages it sends (14.4 at 16
+# ranks, 18.4 at 32; taken as 20 from 32 ranks on).
+BORDER_B = 1.9e3
+def messages(p):
+    return 0 if p == 1 else min(20.0, 1.5 * (p - 1))
+
+# Measured (bench/README.md): the build of the neighbour list is 3.9 % of the
+# reference impact's step; at a build every rank receives every other rank's
+# DEs (120 B each) and interactions (84 B each, 8.5 a DE).
+BUILD_FRACTION = 0.039
+WHOLE_B = 120 + 84 * 8.5
+
+
+def step_parts(des, p, now):
+    """Seconds of a step on each of P ranks: the divided computing, the list's
+    build, the border exchange, and the whole-model copy at a build (a step's
+    share of it). now: every rank builds the list over every DE after a copy of
+    the whole model; then: each rank builds it for its share and a ghost layer."""
+    m = des / p
+    compute = des / NODE_RATE
+    divided = compute * (1 - BUILD_FRACTION) / p
+    build = compute * BUILD_FRACTION / (1 if now else p)
+    border = 0.0 if p == 1 else BORDER_B * m ** (2 / 3) / BANDWIDTH + messages(p) * LATENCY
+    whole = WHOLE_B * des * (p - 1) / p / BANDWIDTH / STEPS_PER_BUILD if now else 0.0
+    return divided, build, border, whole
+
+
+def table(title, des_of):
+    print(title)
+    print(f"{'nodes':>5}  {'DEs a rank':>10}  {'computing':>9}  {'list':>7}  {'border':>7}  {'whole':>7}  "
+          f"{'now: step':>9}  {'eff.':>4}  {'then: step':>10}  {'eff.':>4}")
+    for p in (1, 4, 16, 64):
+        des = des_of(p)
+        d, b, x, w = step_parts(des, p, True)
+        now, then = d + b + x + w, sum(step_parts(des, p, False))
+        ideal = des / NODE_RATE / p
+        ms = lambda t: f"{t * 1e3:.2f} ms"
+        print(f"{p:5d}  {des / p:10.0f}  {ms(d):>9}  {ms(b):>7}  {ms(x):>7}  {ms(w):>7}  "
+              f"{ms(now):>9}  {ideal / now:4.0%}  {ms(then):>10}  {ideal / then:4.0%}")
+    print()
+
+
+table(f"strong scaling: {DES:.0f} DEs on P nodes", lambda p: DES)
+table(f"weak scaling: {DES / 16:.0f} DEs a node", lambda p: DES / 16 * p)
