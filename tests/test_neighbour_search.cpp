@@ -1,6 +1,8 @@
-// The cell-grid search finds exactly the pairs a brute-force search finds.
+// The cell-grid search finds exactly the pairs a brute-force search finds,
+// whole or in pieces of firsts.
 #include <gtest/gtest.h>
 
+#include <iterator>
 #include <random>
 
 #include "contact/neighbour_search.hpp"
@@ -42,6 +44,20 @@ TEST_P(NeighbourSearch, MatchesBruteForceOnPolydisperseSets) {
   for (std::size_t k = 0; k < brute.size(); ++k) {
     EXPECT_EQ(grid[k].first, brute[k].first) << k;
     EXPECT_EQ(grid[k].second, brute[k].second) << k;
+  }
+  // Searched in pieces of firsts (as MPI ranks search their shares; one piece
+  // empty, one holding the outliers) and joined in order: the same list.
+  const std::size_t n = x.size(), cuts[] = {0, n / 3, n / 3, n - 1, n};
+  std::vector<CandidatePair> joined, piece;
+  for (std::size_t k = 0; k + 1 < std::size(cuts); ++k) {
+    find_pairs(x, r, c.range_factor, c.margin, piece, cuts[k], cuts[k + 1]);
+    for (const CandidatePair& q : piece) EXPECT_TRUE(q.first >= cuts[k] && q.first < cuts[k + 1]);
+    joined.insert(joined.end(), piece.begin(), piece.end());
+  }
+  ASSERT_EQ(joined.size(), brute.size());
+  for (std::size_t k = 0; k < brute.size(); ++k) {
+    EXPECT_EQ(joined[k].first, brute[k].first) << k;
+    EXPECT_EQ(joined[k].second, brute[k].second) << k;
   }
 }
 

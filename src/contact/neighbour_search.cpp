@@ -74,9 +74,15 @@ void build_grid(const std::vector<Vec3>& position, double cell_edge, Grid& g) {
 
 void find_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius, double range_factor,
                 double margin, std::vector<CandidatePair>& pairs) {
+  find_pairs(position, radius, range_factor, margin, pairs, 0, position.size());
+}
+
+void find_pairs(const std::vector<Vec3>& position, const std::vector<double>& radius, double range_factor,
+                double margin, std::vector<CandidatePair>& pairs, std::size_t first_begin, std::size_t first_end) {
   pairs.clear();
   const std::size_t n = position.size();
-  if (n < 2) return;
+  first_end = std::min(first_end, n);
+  if (n < 2 || first_begin >= first_end) return;
   const double r_max = *std::max_element(radius.begin(), radius.end());
   Grid g;
   build_grid(position, range_factor * 2.0 * r_max + margin, g);
@@ -92,7 +98,8 @@ void find_pairs(const std::vector<Vec3>& position, const std::vector<double>& ra
 #pragma omp single
     per_thread.resize(nt);
     std::vector<CandidatePair>& out = per_thread[tid];
-    const std::size_t begin = n * tid / nt, end = n * (tid + 1) / nt;
+    const std::size_t span = first_end - first_begin;
+    const std::size_t begin = first_begin + span * tid / nt, end = first_begin + span * (tid + 1) / nt;
     std::vector<Index> partners;
     for (std::size_t i = begin; i < end; ++i) {
       partners.clear();

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "contact/neighbour_search.hpp"
 #include "core/comm.hpp"
 #include "core/parallel.hpp"
 #include "core/simulation.hpp"
@@ -144,6 +145,28 @@ void Simulation::assign_ranks() {
   border_interaction_records_ = sent[0];
   border_de_records_ = sent[1];
   border_messages_ = sent[2];
+}
+
+void Simulation::find_candidate_pairs() {
+  const std::size_t n = particles.size();
+  if (rank_des_.empty() || rank_des_.back() != n) {
+    find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_);
+    return;
+  }
+  // Each rank searches the pairs whose `first` is in its share (every position
+  // is shared before a build), and every rank receives every rank's: the whole
+  // list, in the order one rank finds it.
+  const int ranks = static_cast<int>(rank_des_.size()) - 1;
+  find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_, rank_des_[rank_], rank_des_[rank_ + 1]);
+  std::vector<unsigned long long> counts(ranks, 0);
+  counts[rank_] = pair_buffer_.size();
+  comm::sum_over_ranks(counts);
+  std::vector<std::size_t> begin(ranks + 1, 0);
+  for (int r = 0; r < ranks; ++r) begin[r + 1] = begin[r] + counts[r];
+  const std::size_t own = pair_buffer_.size();
+  pair_buffer_.resize(begin[ranks]);
+  std::copy_backward(pair_buffer_.begin(), pair_buffer_.begin() + own, pair_buffer_.begin() + begin[rank_] + own);
+  comm::share_pieces(pair_buffer_, begin);
 }
 
 void Simulation::share_interaction_state() {

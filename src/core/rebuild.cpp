@@ -43,7 +43,7 @@ void Simulation::rebuild_neighbours() {
   // DEs moved from outside the step: no interaction is known to be at rest.
   const bool moved_from_outside = rebuild_requested_;
   rebuild_requested_ = false;
-  find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_);
+  find_candidate_pairs();  // core/decomposition.cpp: each rank searches its share
 
   // Merge the sorted candidate pairs with the sorted store: links (intact or
   // broken) and compacted contacts are kept for good; contacts are kept, with their shear history,

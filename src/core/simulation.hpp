@@ -142,6 +142,8 @@ class Simulation {
   // rank steps, and the pieces each rank computed, copied to every rank. On one
   // rank they do nothing.
   void assign_ranks();
+  // The candidate pairs of the list, within R_i + R_j + skin, into pair_buffer_.
+  void find_candidate_pairs();
   void share_interaction_state();
   void share_kinematics();
   std::size_t rank_begin() const { return rank_des_.empty() ? 0 : rank_des_[rank_]; }
