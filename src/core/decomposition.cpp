@@ -7,6 +7,8 @@
 // rank nothing here does anything.
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
+#include <string>
 #include <utility>
 
 #include "contact/neighbour_search.hpp"
@@ -86,6 +88,7 @@ void Simulation::assign_ranks() {
                           static_cast<double>(s.second_offset[hi] - s.second_offset[lo]);
       before[u + 1] = before[u] + work + static_cast<double>(hi - lo);
     }
+    const std::vector<std::size_t> old_shares = ranks_current() ? rank_des_ : std::vector<std::size_t>();
     rank_des_.assign(ranks + 1, n);
     rank_des_[0] = 0;
     for (int r = 1; r < ranks; ++r) {
@@ -93,7 +96,17 @@ void Simulation::assign_ranks() {
       const auto u = static_cast<std::size_t>(std::lower_bound(before.begin(), before.end(), target) - before.begin());
       rank_des_[r] = std::min(n, std::max(rank_des_[r - 1], u * kBlock));
     }
+    // For the tests (DEMCRETE_TEST_MOVE_SHARES=1, docs/parallel.md): at every
+    // other build each cut one block further, so that DEs change rank often,
+    // which must change no bit.
+    static const bool move_for_tests = [] {
+      const char* v = std::getenv("DEMCRETE_TEST_MOVE_SHARES");
+      return v && std::string(v) == "1";
+    }();
+    if (move_for_tests && rebuild_count % 2 == 1)
+      for (int r = 1; r < ranks; ++r) rank_des_[r] = std::min(n, std::max(rank_des_[r - 1], rank_des_[r] + kBlock));
     ranks_assigned_at_ = rebuild_count;
+    if (!old_shares.empty()) migrate_interaction_state(old_shares);
     // The border: the interactions between this rank's DEs and another's. Since
     // first < second, the rank that steps one (it steps `first`) comes before
     // the rank whose gather reads it (it steps `second`).
@@ -148,8 +161,7 @@ void Simulation::assign_ranks() {
 }
 
 void Simulation::find_candidate_pairs() {
-  const std::size_t n = particles.size();
-  if (rank_des_.empty() || rank_des_.back() != n) {
+  if (!ranks_current()) {
     find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_);
     return;
   }
@@ -169,21 +181,55 @@ void Simulation::find_candidate_pairs() {
   comm::share_pieces(pair_buffer_, begin);
 }
 
-void Simulation::share_interaction_state() {
-  if (rank_des_.empty()) return;
-  // Each rank has stepped the interactions of which its DEs are `first`; the
-  // gather of the others' DEs needs those at the border, copied here. The rest
-  // is copied only when the whole store is read (share_state).
+void Simulation::share_interaction_bytes(std::vector<std::uint8_t>& bytes) const {
+  const InteractionStore& s = interactions;
+  std::vector<std::size_t> begin(rank_des_.size());
+  for (std::size_t r = 0; r < begin.size(); ++r) begin[r] = s.first_offset[rank_des_[r]];
+  comm::share_pieces(bytes, begin);
+}
+
+void Simulation::migrate_interaction_state(const std::vector<std::size_t>& old_shares) {
+  if (state_shared_ || old_shares == rank_des_) return;  // every rank's copy is up to date, or nothing moved
+  // Rank q held the DEs [old_shares[q], old_shares[q + 1]) up to date; rank r
+  // steps [rank_des_[r], rank_des_[r + 1]) from now on: q sends r the state of
+  // the interactions of the DEs in both (their `first`).
+  const InteractionStore& st = interactions;
+  const int ranks = static_cast<int>(rank_des_.size()) - 1;
+  std::vector<std::pair<int, Index>> to, from;
+  const auto overlap = [&](int q, int r, std::vector<std::pair<int, Index>>& out, int peer) {
+    const std::size_t lo = std::max(old_shares[q], rank_des_[r]), hi = std::min(old_shares[q + 1], rank_des_[r + 1]);
+    if (lo < hi)
+      for (std::size_t k = st.first_offset[lo]; k < st.first_offset[hi]; ++k) out.emplace_back(peer, static_cast<Index>(k));
+  };
+  for (int r = 0; r < ranks; ++r)
+    if (r != rank_) {
+      overlap(rank_, r, to, r);
+      overlap(r, rank_, from, r);
+    }
+  BorderRoute route;
+  set_side(to, route.send_peer, route.send_begin, route.send_item);
+  set_side(from, route.recv_peer, route.recv_begin, route.recv_item);
+  send_interaction_state(route);
+}
+
+void Simulation::send_interaction_state(const BorderRoute& route) {
   InteractionStore& s = interactions;
   share_border<BorderState>(
-      border_interactions_,
-      [&](Index k, BorderState& b) { b = {s.history[k], s.normal_force[k], s.shear_force[k], s.moment[k]}; },
+      route, [&](Index k, BorderState& b) { b = {s.history[k], s.normal_force[k], s.shear_force[k], s.moment[k]}; },
       [&](Index k, const BorderState& b) {
         s.history[k] = b.history;
         s.normal_force[k] = b.normal_force;
         s.shear_force[k] = b.shear;
         s.moment[k] = b.moment;
       });
+}
+
+void Simulation::share_interaction_state() {
+  if (rank_des_.empty()) return;
+  // Each rank has stepped the interactions of which its DEs are `first`; the
+  // gather of the others' DEs needs those at the border, copied here. The rest
+  // is copied only when the whole store is read (share_state).
+  send_interaction_state(border_interactions_);
   state_shared_ = forces_shared_ = false;  // the gather is still to come
 }
 

@@ -38,7 +38,10 @@ bool Simulation::needs_rebuild() const {
 
 void Simulation::rebuild_neighbours() {
   ScopedPhase timer(timers, Phase::Neighbour);
-  share_state();  // the merge reads every interaction's history (on several ranks)
+  // On several ranks: every DE's position, for the search (core/decomposition.cpp).
+  const bool by_share = ranks_current();
+  if (by_share) share_all_kinematics();
+  else share_state();
   ++rebuild_count;
   // DEs moved from outside the step: no interaction is known to be at rest.
   const bool moved_from_outside = rebuild_requested_;
@@ -59,11 +62,19 @@ void Simulation::rebuild_neighbours() {
     return (std::uint64_t(pair_buffer_[c].first) << 32) | pair_buffer_[c].second;
   };
   // A contact that has compacted keeps its history too (its plastic closure),
-  // so that the forces never depend on when the list is rebuilt.
-  auto persistent = [&](std::size_t k) {
+  // so that the forces never depend on when the list is rebuilt. Each rank reads
+  // the histories of its share and every rank receives the answers: the rest of
+  // the store is kept, whoever holds it up to date, and copied to the DEs' new
+  // ranks when the shares move (assign_ranks).
+  std::vector<std::uint8_t> persists(s.size(), 0);
+  const std::size_t own_begin = by_share ? s.first_offset[rank_begin()] : 0;
+  const std::size_t own_end = by_share ? s.first_offset[rank_end()] : s.size();
+  for (std::size_t k = own_begin; k < own_end; ++k) {
     const LinkHistory& h = s.history[k];
-    return h.kind != InteractionKind::Contact || (h.flags & (kWasCohesive | kWasSteel)) || h.max_closure > 0.0;
-  };
+    persists[k] = h.kind != InteractionKind::Contact || (h.flags & (kWasCohesive | kWasSteel)) || h.max_closure > 0.0;
+  }
+  if (by_share) share_interaction_bytes(persists);
+  auto persistent = [&](std::size_t k) { return persists[k] != 0; };
   std::size_t kept = 0, added = 0;
   auto keep = [&](std::size_t k) {  // kept <= k: a forward copy is safe
     s.first[kept] = s.first[k];

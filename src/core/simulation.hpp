@@ -144,6 +144,15 @@ class Simulation {
   void assign_ranks();
   // The candidate pairs of the list, within R_i + R_j + skin, into pair_buffer_.
   void find_candidate_pairs();
+  // Several ranks whose shares are of the current DEs: a build searches and reads
+  // by share.
+  bool ranks_current() const { return !rank_des_.empty() && rank_des_.back() == particles.size(); }
+  // A byte per interaction, each rank's written for the interactions of its
+  // share (its DEs `first`): afterwards every rank holds every rank's.
+  void share_interaction_bytes(std::vector<std::uint8_t>& bytes) const;
+  // After the shares moved: the state of the interactions of each DE that
+  // changed rank, from its old rank to its new one.
+  void migrate_interaction_state(const std::vector<std::size_t>& old_shares);
   void share_interaction_state();
   void share_kinematics();
   std::size_t rank_begin() const { return rank_des_.empty() ? 0 : rank_des_[rank_]; }
@@ -185,6 +194,8 @@ class Simulation {
   // The DEs another rank reads in the step, to each rank that reads them; set
   // again when a wall's or body's contact list is built.
   BorderRoute border_des_;
+  // Sends the state (history, forces, moment) of a route's interactions.
+  void send_interaction_state(const BorderRoute& route);
   // Records and messages of one step's two exchanges, over all ranks.
   std::size_t border_interaction_records_ = 0, border_de_records_ = 0, border_messages_ = 0;
   std::int64_t border_des_at_ = -1;  // body_rebuild_count + rebuild_count at that build

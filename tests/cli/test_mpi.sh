@@ -1,8 +1,9 @@
 # One run on 1, 2 and 3 MPI ranks, 1 and 2 threads each (and 4 ranks for the
 # block), gives the same bits (final.csv, series.csv): a bonded block, the
-# uniaxial test and 0.5 ms of the reference impact. A run stopped on 2 ranks
-# restarts on 1 and on 3 to the same bits; a refused folder stops every rank
-# with exit 2 (docs/parallel.md).
+# uniaxial test and 0.5 ms of the reference impact (also with the shares moved
+# at every other build of the list). A run stopped on 2 ranks restarts on 1 and
+# on 3 to the same bits; a refused folder stops every rank with exit 2
+# (docs/parallel.md).
 source "$(dirname "$0")/common.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
 export OMPI_MCA_rmaps_base_oversubscribe=1
@@ -54,6 +55,11 @@ passed=$((passed + 1))
 ref_args=("$SRC/examples/impact-reference.toml" --set simulation.duration_s=0.0005)
 on_ranks 1 2 "$WORK/ref-1x2" "${ref_args[@]}"
 check_on reference "$WORK/ref-1x2" damage.csv "2x1 3x1" "${ref_args[@]}"
+# The same with each cut one block further at every other build of the list, so
+# that DEs and their interactions change rank about ten times in the run.
+export DEMCRETE_TEST_MOVE_SHARES=1
+check_on reference-moved "$WORK/ref-1x2" damage.csv "3x1" "${ref_args[@]}"
+unset DEMCRETE_TEST_MOVE_SHARES
 passed=$((passed + 1))
 
 # Stopped by SIGTERM on 2 ranks, continued on 1 and on 3: the bits of a run never stopped.
