@@ -5,11 +5,13 @@ modelled to 64 nodes"). Prints, for P nodes of one rank each, the time of a step
 split into its parts and the parallel efficiency, for the exchange as it is and
 for the decomposition the next steps give (docs/parallel.md, What this is not yet).
 
-usage: bench/mpi_model.py [DES=2e6]
+usage: bench/mpi_model.py [DES=2e6] [SERIES_EVERY=0]  (a series row every
+SERIES_EVERY steps, 0: none; each row now copies the whole model to every rank)
 """
 import sys
 
 DES = float(sys.argv[1]) if len(sys.argv) > 1 else 2e6
+SERIES_EVERY = int(sys.argv[2]) if len(sys.argv) > 2 else 0
 
 # Assumed: a node of 16 cores steps 2e7 DEs a second (this machine's 2 cores
 # step 5.3e6 on the 320k block); a network of 10 GB/s and 2 us a message.
@@ -20,30 +22,41 @@ STEPS_PER_BUILD = 50     # the reference impact: 95 builds in its first 4,400 st
 
 # Measured (bench/mpi_border.sh 320000 10 "2 4 8 16 32", the block in Morton order):
 # the bytes a rank sends a step, about BORDER_B x m^(2/3) for m DEs a rank
-# (1,863 B at 16 ranks, 1,894 B at 32), and the messages it sends (14.4 at 16
-# ranks, 18.4 at 32; taken as 20 from 32 ranks on).
+# (1,863 B at 16 ranks, 1,894 B at 32), and the messages it sends a step, as
+# measured up to 32 ranks, taken as 20 on 64.
 BORDER_B = 1.9e3
+MESSAGES = {1: 0.0, 2: 1.5, 4: 4.5, 8: 9.38, 16: 14.44, 32: 18.38}
 def messages(p):
-    return 0 if p == 1 else min(20.0, 1.5 * (p - 1))
+    return MESSAGES.get(p, 20.0)
 
-# Measured (bench/README.md): the build of the neighbour list is 3.9 % of the
-# reference impact's step; at a build every rank receives every other rank's
-# DEs (120 B each) and interactions (84 B each, 8.5 a DE).
-BUILD_FRACTION = 0.039
-WHOLE_B = 120 + 84 * 8.5
+# Measured: the build of the neighbour list is 3.9 % of the reference impact's
+# step (bench/README.md); 3.65 % is the search for candidate pairs (perf, its
+# first 2 ms on 1 thread), which each rank does for its share; the merge into
+# the store and the wall and missile contact lists (the other 0.25 %) every rank
+# does for every DE. At a
+# build every rank receives every DE's kinematics (72 B each), every rank's
+# candidate pairs (8 B each, about the 8.5 interactions a DE) and a byte per
+# interaction (whether it outlives the build).
+SEARCH_FRACTION, MERGE_FRACTION = 0.0365, 0.0025
+WHOLE_B = 72 + 8 * 8.5 + 8.5
+# A series row (and a snapshot, a checkpoint) copies every DE (120 B) and
+# interaction (84 B, 8.5 a DE) to every rank.
+ROW_B = 120 + 84 * 8.5
 
 
 def step_parts(des, p, now):
     """Seconds of a step on each of P ranks: the divided computing, the list's
-    build, the border exchange, and the whole-model copy at a build (a step's
-    share of it). now: every rank builds the list over every DE after a copy of
-    the whole model; then: each rank builds it for its share and a ghost layer."""
+    build, the border exchange, and the copies of every DE at a build and at a
+    series row (a step's share of them). now: every rank merges the whole list, after every rank has
+    received every DE and every rank's pairs; then: each rank builds and merges
+    it for its share and a ghost layer, and nothing is copied whole."""
     m = des / p
     compute = des / NODE_RATE
-    divided = compute * (1 - BUILD_FRACTION) / p
-    build = compute * BUILD_FRACTION / (1 if now else p)
+    divided = compute * (1 - SEARCH_FRACTION - MERGE_FRACTION) / p
+    build = compute * (SEARCH_FRACTION / p + MERGE_FRACTION / (1 if now else p))
     border = 0.0 if p == 1 else BORDER_B * m ** (2 / 3) / BANDWIDTH + messages(p) * LATENCY
-    whole = WHOLE_B * des * (p - 1) / p / BANDWIDTH / STEPS_PER_BUILD if now else 0.0
+    copied = WHOLE_B / STEPS_PER_BUILD + (ROW_B / SERIES_EVERY if SERIES_EVERY else 0.0)
+    whole = copied * des * (p - 1) / p / BANDWIDTH if now else 0.0
     return divided, build, border, whole
 
 
@@ -62,5 +75,6 @@ def table(title, des_of):
     print()
 
 
+print(f"a series row every {SERIES_EVERY} steps" if SERIES_EVERY else "no series rows")
 table(f"strong scaling: {DES:.0f} DEs on P nodes", lambda p: DES)
 table(f"weak scaling: {DES / 16:.0f} DEs a node", lambda p: DES / 16 * p)
