@@ -1,5 +1,6 @@
 #include "analysis/link_statistics.hpp"
 
+#include "core/comm.hpp"
 #include "core/parallel.hpp"
 #include "core/simulation.hpp"
 
@@ -7,13 +8,16 @@ namespace demcrete {
 
 LinkStatistics link_statistics(const Simulation& sim) {
   // Taken at every series sample: counted per block in parallel, then added
-  // (integer counts, so the order does not matter).
+  // (integer counts, so the order does not matter). On several MPI ranks each
+  // counts the interactions of its share (those it holds up to date) and the
+  // counts are summed over the ranks.
   const InteractionStore& s = sim.interactions;
   const ParticleStore& P = sim.particles;
-  std::vector<LinkStatistics> partial(block_count(s.size()));
-  for_blocks(s.size(), [&](std::size_t begin, std::size_t end, std::size_t block) {
+  const auto [own_begin, own_end] = sim.own_interactions();
+  std::vector<LinkStatistics> partial(block_count(own_end - own_begin));
+  for_blocks(own_end - own_begin, [&](std::size_t begin, std::size_t end, std::size_t block) {
     LinkStatistics st;
-    for (std::size_t k = begin; k < end; ++k) {
+    for (std::size_t k = own_begin + begin; k < own_begin + end; ++k) {
       const LinkHistory& h = s.history[k];
       const Index i = s.first[k], j = s.second[k];
       const double force = s.normal_force[k];
@@ -41,6 +45,16 @@ LinkStatistics link_statistics(const Simulation& sim) {
   });
   LinkStatistics total;
   for (const LinkStatistics& st : partial) total += st;
+  if (comm::ranks() > 1) {
+    std::vector<std::size_t*> fields = {&total.carrying,      &total.carrying_hardened, &total.carrying_in_tension,
+                                        &total.initial_cohesive, &total.ever_hardened, &total.in_tension,
+                                        &total.broken,        &total.broken_in_shear};
+    for (std::size_t& n : total.by_state) fields.push_back(&n);
+    std::vector<unsigned long long> counts;
+    for (const std::size_t* f : fields) counts.push_back(*f);
+    comm::sum_over_ranks(counts);
+    for (std::size_t c = 0; c < fields.size(); ++c) *fields[c] = counts[c];
+  }
   return total;
 }
 

@@ -160,6 +160,16 @@ void Simulation::assign_ranks() {
   border_messages_ = sent[2];
 }
 
+std::pair<std::size_t, std::size_t> Simulation::own_des() const {
+  if (!ranks_current()) return {0, comm::rank() == 0 ? particles.size() : 0};
+  return {rank_des_[rank_], rank_des_[rank_ + 1]};
+}
+
+std::pair<std::size_t, std::size_t> Simulation::own_interactions() const {
+  if (!ranks_current()) return {0, comm::rank() == 0 ? interactions.size() : 0};
+  return {interactions.first_offset[rank_des_[rank_]], interactions.first_offset[rank_des_[rank_ + 1]]};
+}
+
 void Simulation::find_candidate_pairs() {
   if (!ranks_current()) {
     find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_);

@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/bodies.hpp"
@@ -88,6 +89,13 @@ class Simulation {
   // between samples a rank's copy of another rank's DE is up to date only if it
   // reads it in the step. For a scenario that reads DEs after every step.
   void share_des();
+  // The DEs this rank steps, and the interactions of which they are `first`
+  // ([begin, end) of each): on several ranks the part of the state this rank
+  // holds up to date after a step, over which a statistic is counted before it
+  // is summed over the ranks. Everything on one rank; before the first step
+  // (every rank holds everything), everything on rank 0 and nothing elsewhere.
+  std::pair<std::size_t, std::size_t> own_des() const;
+  std::pair<std::size_t, std::size_t> own_interactions() const;
   // At the last assignment of the shares (0 on one rank), over all ranks: the
   // interaction records sent in a step (the interactions between two ranks'
   // DEs), the DE records (the DEs another rank reads in the step, once for each

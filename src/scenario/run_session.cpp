@@ -20,14 +20,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The first non-finite value of the state (DEs, then walls, then bodies), in
-// words, or "" when every value is finite. Read at samples only: it changes no
-// bit of a run, and costs one pass over the DEs per series row.
-std::string non_finite_state(const Simulation& sim) {
+// The first non-finite value of the state (DEs [begin, end), then walls, then
+// bodies), in words, or "" when every value is finite.
+std::string first_non_finite(const Simulation& sim, std::size_t begin, std::size_t end) {
   const auto finite = [](const Vec3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); };
   const auto shown = [](const Vec3& v) { return fmt::format("({:g}, {:g}, {:g})", v.x(), v.y(), v.z()); };
   const ParticleStore& P = sim.particles;
-  for (std::size_t i = 0; i < P.size(); ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     if (!finite(P.position[i])) return fmt::format("DE {} position {} m", i, shown(P.position[i]));
     if (!finite(P.velocity[i])) return fmt::format("DE {} velocity {} m/s", i, shown(P.velocity[i]));
     if (!finite(P.angular_velocity[i]))
@@ -43,6 +42,20 @@ std::string non_finite_state(const Simulation& sim) {
   }
   if (!std::isfinite(sim.kinetic_energy())) return "kinetic energy not finite";
   return "";
+}
+
+// The same over the whole state. Read at samples only: it changes no bit of a
+// run, and costs one pass over the DEs per series row. On several ranks each
+// reads its own DEs; when one finds a value that is not finite, every rank reads
+// every DE (after a copy), so that all stop at the same point with the same words.
+std::string non_finite_state(Simulation& sim) {
+  const auto [begin, end] = sim.own_des();
+  std::string found = first_non_finite(sim, begin, end);
+  if (comm::ranks() > 1 && comm::max_over_ranks(found.empty() ? 0 : 1) != 0) {
+    sim.share_des();
+    found = first_non_finite(sim, 0, sim.particles.size());
+  }
+  return found;
 }
 
 std::string format_duration(double s) {
@@ -177,7 +190,10 @@ void RunSession::stop_if_diverged() {
 
 void RunSession::sample() {
   ScopedPhase timer(sim_.timers, Phase::Output);
-  sim_.share_state();  // on several ranks, every rank's interactions (a sample reads them all)
+  // On several ranks nothing is copied for a row: what the columns read is the
+  // same on every rank (the energies' block sums, the walls, the bodies), or
+  // counted per rank and summed (the link statistics), or shared after every
+  // step (the DEs of a scenario whose hooks read them).
   char cell[32];
   last_row_.resize(control_.columns.size());
   for (std::size_t c = 0; c < control_.columns.size(); ++c) {
