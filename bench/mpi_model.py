@@ -5,13 +5,14 @@ modelled to 64 nodes"). Prints, for P nodes of one rank each, the time of a step
 split into its parts and the parallel efficiency, for the exchange as it is and
 for the decomposition the next steps give (docs/parallel.md, What this is not yet).
 
-usage: bench/mpi_model.py [DES=2e6] [SERIES_EVERY=0]  (a series row every
-SERIES_EVERY steps, 0: none; each row now copies the whole model to every rank)
+usage: bench/mpi_model.py [DES=2e6] [SNAPSHOT_EVERY=0]  (a VTK snapshot or a
+checkpoint every SNAPSHOT_EVERY steps, 0: none; each copies the whole model to
+every rank; a series row copies nothing)
 """
 import sys
 
 DES = float(sys.argv[1]) if len(sys.argv) > 1 else 2e6
-SERIES_EVERY = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+SNAPSHOT_EVERY = int(sys.argv[2]) if len(sys.argv) > 2 else 0
 
 # Assumed: a node of 16 cores steps 2e7 DEs a second (this machine's 2 cores
 # step 5.3e6 on the 320k block); a network of 10 GB/s and 2 us a message.
@@ -39,23 +40,24 @@ def messages(p):
 # interaction (whether it outlives the build).
 SEARCH_FRACTION, MERGE_FRACTION = 0.0365, 0.0025
 WHOLE_B = 72 + 8 * 8.5 + 8.5
-# A series row (and a snapshot, a checkpoint) copies every DE (120 B) and
-# interaction (84 B, 8.5 a DE) to every rank.
-ROW_B = 120 + 84 * 8.5
+# A VTK snapshot or a checkpoint copies every DE (120 B) and interaction (84 B,
+# 8.5 a DE) to every rank.
+SNAPSHOT_B = 120 + 84 * 8.5
 
 
 def step_parts(des, p, now):
     """Seconds of a step on each of P ranks: the divided computing, the list's
     build, the border exchange, and the copies of every DE at a build and at a
-    series row (a step's share of them). now: every rank merges the whole list, after every rank has
+    snapshot (a step's share of them). now: every rank merges the whole list, after every rank has
     received every DE and every rank's pairs; then: each rank builds and merges
-    it for its share and a ghost layer, and nothing is copied whole."""
+    it for its share and a ghost layer, snapshots are written in pieces, and
+    nothing is copied whole."""
     m = des / p
     compute = des / NODE_RATE
     divided = compute * (1 - SEARCH_FRACTION - MERGE_FRACTION) / p
     build = compute * (SEARCH_FRACTION / p + MERGE_FRACTION / (1 if now else p))
     border = 0.0 if p == 1 else BORDER_B * m ** (2 / 3) / BANDWIDTH + messages(p) * LATENCY
-    copied = WHOLE_B / STEPS_PER_BUILD + (ROW_B / SERIES_EVERY if SERIES_EVERY else 0.0)
+    copied = WHOLE_B / STEPS_PER_BUILD + (SNAPSHOT_B / SNAPSHOT_EVERY if SNAPSHOT_EVERY else 0.0)
     whole = copied * des * (p - 1) / p / BANDWIDTH if now else 0.0
     return divided, build, border, whole
 
@@ -75,6 +77,6 @@ def table(title, des_of):
     print()
 
 
-print(f"a series row every {SERIES_EVERY} steps" if SERIES_EVERY else "no series rows")
+print(f"a snapshot every {SNAPSHOT_EVERY} steps" if SNAPSHOT_EVERY else "no snapshots")
 table(f"strong scaling: {DES:.0f} DEs on P nodes", lambda p: DES)
 table(f"weak scaling: {DES / 16:.0f} DEs a node", lambda p: DES / 16 * p)
