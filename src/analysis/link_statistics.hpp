@@ -52,6 +52,8 @@ struct LinkStatistics {
   }
 };
 
+// The counts over the whole store. On several MPI ranks each rank counts its
+// share and the counts are summed: every rank must call it at the same point.
 LinkStatistics link_statistics(const Simulation& sim);
 
 // Per DE: broken cohesive links / initial cohesive links (0 for a DE without any).

@@ -81,8 +81,8 @@ class Simulation {
   // On several MPI ranks (docs/parallel.md) each rank's copy of the interactions
   // holds, after a step, only its own DEs' and those at its border up to date;
   // this copies every rank's to every rank, so that the whole store can be read
-  // (statistics, sections, VTK, checkpoints). Every rank must call it at the same
-  // point of the run (the run loop does before each sample, snapshot and
+  // (sections, VTK, checkpoints, the end's outputs). Every rank must call it at
+  // the same point of the run (the run loop does before each snapshot and
   // checkpoint). Nothing to do on one rank.
   void share_state();
   // The same for the DEs alone (positions, velocities, spins, forces and torques):
