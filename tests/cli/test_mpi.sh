@@ -56,7 +56,7 @@ ref_args=("$SRC/examples/impact-reference.toml" --set simulation.duration_s=0.00
 on_ranks 1 2 "$WORK/ref-1x2" "${ref_args[@]}"
 check_on reference "$WORK/ref-1x2" damage.csv "2x1 3x1" "${ref_args[@]}"
 # The same with each cut one block further at every other build of the list, so
-# that DEs and their interactions change rank about ten times in the run.
+# that DEs and their interactions change rank at nearly every build (38 in the run).
 export DEMCRETE_TEST_MOVE_SHARES=1
 check_on reference-moved "$WORK/ref-1x2" damage.csv "3x1" "${ref_args[@]}"
 unset DEMCRETE_TEST_MOVE_SHARES
