@@ -62,19 +62,22 @@ void Simulation::rebuild_neighbours() {
     return (std::uint64_t(pair_buffer_[c].first) << 32) | pair_buffer_[c].second;
   };
   // A contact that has compacted keeps its history too (its plastic closure),
-  // so that the forces never depend on when the list is rebuilt. Each rank reads
-  // the histories of its share and every rank receives the answers: the rest of
-  // the store is kept, whoever holds it up to date, and copied to the DEs' new
-  // ranks when the shares move (assign_ranks).
-  std::vector<std::uint8_t> persists(s.size(), 0);
-  const std::size_t own_begin = by_share ? s.first_offset[rank_begin()] : 0;
-  const std::size_t own_end = by_share ? s.first_offset[rank_end()] : s.size();
-  for (std::size_t k = own_begin; k < own_end; ++k) {
+  // so that the forces never depend on when the list is rebuilt.
+  auto outlives = [&](std::size_t k) {
     const LinkHistory& h = s.history[k];
-    persists[k] = h.kind != InteractionKind::Contact || (h.flags & (kWasCohesive | kWasSteel)) || h.max_closure > 0.0;
+    return h.kind != InteractionKind::Contact || (h.flags & (kWasCohesive | kWasSteel)) || h.max_closure > 0.0;
+  };
+  // On several ranks each reads the histories of its share and every rank
+  // receives the answers: the rest of the store is kept, whoever holds it up to
+  // date, and copied to the DEs' new ranks when the shares move (assign_ranks).
+  std::vector<std::uint8_t> outlives_by_share;
+  if (by_share) {
+    outlives_by_share.assign(s.size(), 0);
+    for (std::size_t k = s.first_offset[rank_begin()]; k < s.first_offset[rank_end()]; ++k)
+      outlives_by_share[k] = outlives(k);
+    share_interaction_bytes(outlives_by_share);
   }
-  if (by_share) share_interaction_bytes(persists);
-  auto persistent = [&](std::size_t k) { return persists[k] != 0; };
+  auto persistent = [&](std::size_t k) { return by_share ? outlives_by_share[k] != 0 : outlives(k); };
   std::size_t kept = 0, added = 0;
   auto keep = [&](std::size_t k) {  // kept <= k: a forward copy is safe
     s.first[kept] = s.first[k];
