@@ -142,8 +142,9 @@ class RunSession::Progress {
 RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings settings)
     : sim_(sim), control_(std::move(control)), settings_(std::move(settings)) {
   const fs::path out(settings_.out_dir);
-  if (!settings_.write_files) control_.vtk_every = 0;
-  const bool vtk = control_.vtk_every > 0;
+  // A rank that writes no files still takes part in each snapshot's copy of the
+  // state (several MPI ranks: every rank copies at the same steps).
+  const bool vtk = control_.vtk_every > 0 && settings_.write_files;
   record_.source = settings_.source;
   const bool restart = !settings_.restart_from.empty();
   if (restart) {
@@ -163,7 +164,7 @@ RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings setting
   last_checkpoint_ = start;
   if (!restart) {
     sample();
-    if (vtk) snapshot();
+    if (control_.vtk_every > 0) snapshot();
     stop_if_diverged();
   }
   first_step_ = sim_.step_count;
@@ -213,6 +214,7 @@ void RunSession::sample() {
 void RunSession::snapshot() {
   ScopedPhase timer(sim_.timers, Phase::Output);
   sim_.share_state();
+  if (!settings_.write_files) return;  // another rank writes it
   const std::string stem = fmt::format("{:08d}", sim_.step_count);
   std::vector<VtkField> extra;
   if (control_.particle_fields) extra = control_.particle_fields(sim_);

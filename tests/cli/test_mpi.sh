@@ -43,6 +43,15 @@ check_on block "$WORK/block-1x1" "" "1x2 2x1 2x2 3x1 3x2 4x1" "${block_args[@]}"
 grep -q '"ranks": 3' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 3 ranks"
 grep -q '"threads": 2' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 2 threads"
 [ -z "$(find "$WORK/block-2x1" -name '*.h5')" ] || fail "a checkpoint was written with checkpoints off"
+# VTK snapshots at steps that are not series rows (every rank takes part in each
+# snapshot's copy of the state; rank 0 writes it): the same files as one rank's.
+"$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-vtk-1" --threads 1 --quiet --set simulation.vtk_every=70
+timeout 300 mpirun -np 2 "$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-vtk-2" --threads 1 --quiet \
+  --set simulation.vtk_every=70 || fail "2 ranks with VTK snapshots: exit $?"
+same_as "$WORK/block-vtk-1" "$WORK/block-vtk-2" "block with VTK, 2 ranks"
+for f in "$WORK/block-vtk-1"/vtk/*_00000140.vtu; do
+  cmp "$f" "$WORK/block-vtk-2/vtk/$(basename "$f")" || fail "$(basename "$f") differs from one rank's"
+done
 passed=$((passed + 1))
 
 # The uniaxial test (2,338 DEs: one block of 2,048 on a rank, the rest on another; a third rank has none).
