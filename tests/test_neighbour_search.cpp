@@ -46,7 +46,7 @@ TEST_P(NeighbourSearch, MatchesBruteForceOnPolydisperseSets) {
     EXPECT_EQ(grid[k].second, brute[k].second) << k;
   }
   // Searched in pieces of firsts (as MPI ranks search their shares; one piece
-  // empty, one holding the outliers) and joined in order: the same list.
+  // empty, one of the last DE alone) and joined in order: the same list.
   const std::size_t n = x.size(), cuts[] = {0, n / 3, n / 3, n - 1, n};
   std::vector<CandidatePair> joined, piece;
   for (std::size_t k = 0; k + 1 < std::size(cuts); ++k) {

@@ -63,6 +63,21 @@ void set_side(std::vector<std::pair<int, Index>>& pairs, std::vector<int>& peer,
   if (!peer.empty()) begin.push_back(item.size());
 }
 
+// A route from what this rank sends (to) and receives (from), as (peer, item) pairs.
+template <class Route>
+void set_route(Route& route, std::vector<std::pair<int, Index>>& to, std::vector<std::pair<int, Index>>& from) {
+  set_side(to, route.send_peer, route.send_begin, route.send_item);
+  set_side(from, route.recv_peer, route.recv_begin, route.recv_item);
+}
+
+// fn(peer, item) for each item of one side of a route.
+template <class Fn>
+void each_item(const std::vector<int>& peer, const std::vector<std::size_t>& begin, const std::vector<Index>& item,
+               Fn&& fn) {
+  for (std::size_t i = 0; i < peer.size(); ++i)
+    for (std::size_t e = begin[i]; e < begin[i + 1]; ++e) fn(peer[i], item[e]);
+}
+
 }  // namespace
 
 void Simulation::assign_ranks() {
@@ -114,11 +129,11 @@ void Simulation::assign_ranks() {
     for (std::size_t k = s.first_offset[rank_des_[rank_]]; k < s.first_offset[rank_des_[rank_ + 1]]; ++k)
       if (const int r = owner(s.second[k]); r != rank_) to.emplace_back(r, static_cast<Index>(k));
     for (std::size_t p = rank_des_[rank_]; p < rank_des_[rank_ + 1]; ++p)
-      for (std::size_t e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e)
-        if (const Index k = s.second_list[e]; owner(s.first[k]) != rank_) from.emplace_back(owner(s.first[k]), k);
-    BorderRoute& route = border_interactions_;
-    set_side(to, route.send_peer, route.send_begin, route.send_item);
-    set_side(from, route.recv_peer, route.recv_begin, route.recv_item);
+      for (std::size_t e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e) {
+        const Index k = s.second_list[e];
+        if (const int r = owner(s.first[k]); r != rank_) from.emplace_back(r, k);
+      }
+    set_route(border_interactions_, to, from);
     border_des_at_ = -1;
   }
   if (border_des_at_ == rebuild_count + body_rebuild_count) return;
@@ -127,18 +142,14 @@ void Simulation::assign_ranks() {
   // body, which every rank reads (every rank computes those contacts).
   const BorderRoute& links = border_interactions_;
   std::vector<std::pair<int, Index>> to, from;
-  for (std::size_t i = 0; i < links.send_peer.size(); ++i)
-    for (std::size_t e = links.send_begin[i]; e < links.send_begin[i + 1]; ++e) {
-      const Index k = links.send_item[e];
-      to.emplace_back(links.send_peer[i], s.first[k]);
-      from.emplace_back(links.send_peer[i], s.second[k]);
-    }
-  for (std::size_t i = 0; i < links.recv_peer.size(); ++i)
-    for (std::size_t e = links.recv_begin[i]; e < links.recv_begin[i + 1]; ++e) {
-      const Index k = links.recv_item[e];
-      to.emplace_back(links.recv_peer[i], s.second[k]);
-      from.emplace_back(links.recv_peer[i], s.first[k]);
-    }
+  each_item(links.send_peer, links.send_begin, links.send_item, [&](int r, Index k) {
+    to.emplace_back(r, s.first[k]);
+    from.emplace_back(r, s.second[k]);
+  });
+  each_item(links.recv_peer, links.recv_begin, links.recv_item, [&](int r, Index k) {
+    to.emplace_back(r, s.second[k]);
+    from.emplace_back(r, s.first[k]);
+  });
   for (const BodyContact& bc : body_contacts) {
     if (const int r = owner(bc.particle); r != rank_) {
       from.emplace_back(r, bc.particle);
@@ -148,8 +159,7 @@ void Simulation::assign_ranks() {
     }
   }
   BorderRoute& route = border_des_;
-  set_side(to, route.send_peer, route.send_begin, route.send_item);
-  set_side(from, route.recv_peer, route.recv_begin, route.recv_item);
+  set_route(route, to, from);
   border_des_at_ = rebuild_count + body_rebuild_count;
   // What a step sends, over all ranks (summary.json).
   std::vector<unsigned long long> sent = {links.send_item.size(), route.send_item.size(),
@@ -191,11 +201,14 @@ void Simulation::find_candidate_pairs() {
   comm::share_pieces(pair_buffer_, begin);
 }
 
-void Simulation::share_interaction_bytes(std::vector<std::uint8_t>& bytes) const {
-  const InteractionStore& s = interactions;
+std::vector<std::size_t> Simulation::interaction_pieces() const {
   std::vector<std::size_t> begin(rank_des_.size());
-  for (std::size_t r = 0; r < begin.size(); ++r) begin[r] = s.first_offset[rank_des_[r]];
-  comm::share_pieces(bytes, begin);
+  for (std::size_t r = 0; r < begin.size(); ++r) begin[r] = interactions.first_offset[rank_des_[r]];
+  return begin;
+}
+
+void Simulation::share_interaction_bytes(std::vector<std::uint8_t>& bytes) const {
+  comm::share_pieces(bytes, interaction_pieces());
 }
 
 void Simulation::migrate_interaction_state(const std::vector<std::size_t>& old_shares) {
@@ -217,8 +230,7 @@ void Simulation::migrate_interaction_state(const std::vector<std::size_t>& old_s
       overlap(r, rank_, from, r);
     }
   BorderRoute route;
-  set_side(to, route.send_peer, route.send_begin, route.send_item);
-  set_side(from, route.recv_peer, route.recv_begin, route.recv_item);
+  set_route(route, to, from);
   send_interaction_state(route);
 }
 
@@ -281,8 +293,7 @@ void Simulation::share_state() {
   if (state_shared_) return;
   state_shared_ = true;
   InteractionStore& s = interactions;
-  std::vector<std::size_t> begin(rank_des_.size());
-  for (std::size_t r = 0; r < begin.size(); ++r) begin[r] = s.first_offset[rank_des_[r]];
+  const std::vector<std::size_t> begin = interaction_pieces();
   comm::share_pieces(s.history, begin);
   comm::share_pieces(s.shear_force, begin);
   comm::share_pieces(s.moment, begin);

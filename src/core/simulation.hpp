@@ -155,6 +155,8 @@ class Simulation {
   // Several ranks whose shares are of the current DEs: a build searches and reads
   // by share.
   bool ranks_current() const { return !rank_des_.empty() && rank_des_.back() == particles.size(); }
+  // Where each rank's interactions begin in the store (its DEs `first`; ranks + 1 entries).
+  std::vector<std::size_t> interaction_pieces() const;
   // A byte per interaction, each rank's written for the interactions of its
   // share (its DEs `first`): afterwards every rank holds every rank's.
   void share_interaction_bytes(std::vector<std::uint8_t>& bytes) const;

@@ -144,7 +144,7 @@ RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings setting
   const fs::path out(settings_.out_dir);
   // A rank that writes no files still takes part in each snapshot's copy of the
   // state (several MPI ranks: every rank copies at the same steps).
-  const bool vtk = control_.vtk_every > 0 && settings_.write_files;
+  const bool writes_vtk = control_.vtk_every > 0 && settings_.write_files;
   record_.source = settings_.source;
   const bool restart = !settings_.restart_from.empty();
   if (restart) {
@@ -153,12 +153,12 @@ RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings setting
     result_.max_abs_balance_error = record_.max_abs_balance_error;
     result_.final_balance_error = record_.final_balance_error;
     remove_stale_temporaries(out.string());
-    if (vtk) remove_stale_temporaries((out / "vtk").string());
+    if (writes_vtk) remove_stale_temporaries((out / "vtk").string());
   } else {
     record_.loop_first_step = sim_.step_count;
   }
   series_ = open_series(out / "series.csv", control_, restart && settings_.write_files ? &record_ : nullptr);
-  if (vtk) fs::create_directories(out / "vtk");
+  if (writes_vtk) fs::create_directories(out / "vtk");
 
   const double start = omp_get_wtime();
   last_checkpoint_ = start;
