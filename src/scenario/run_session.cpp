@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/core.h>
+#include <limits>
 #include <stdexcept>
 
 #include "core/comm.hpp"
@@ -56,6 +58,21 @@ std::string non_finite_state(Simulation& sim) {
     found = first_non_finite(sim, 0, sim.particles.size());
   }
   return found;
+}
+
+// For the tests (DEMCRETE_TEST_NAN_AT_STEP=N; docs/reliability.md): after step N
+// the last DE's velocity turns NaN on the rank that steps it, as a diverging run's
+// would, so that a test can follow a divergence that one rank alone finds.
+// Nothing happens without the variable.
+void test_nan(Simulation& sim) {
+  static const std::int64_t at = [] {
+    const char* v = std::getenv("DEMCRETE_TEST_NAN_AT_STEP");
+    return v ? std::atoll(v) : std::int64_t{-1};
+  }();
+  if (sim.step_count != at || sim.particles.size() == 0) return;
+  const std::size_t last = sim.particles.size() - 1;
+  const auto [begin, end] = sim.own_des();
+  if (last >= begin && last < end) sim.particles.velocity[last].y() = std::numeric_limits<double>::quiet_NaN();
 }
 
 std::string format_duration(double s) {
@@ -271,6 +288,7 @@ std::int64_t RunSession::advance(std::int64_t steps) {
   for (std::int64_t s = first; s <= end; ++s) {
     try {
       sim_.step();
+      test_nan(sim_);
     } catch (const DivergedError& e) {  // a step that cannot go on (no cell for a NaN position)
       sample();
       if (diverged_.empty()) diverged_ = e.what();

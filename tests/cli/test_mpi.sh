@@ -2,8 +2,8 @@
 # block), gives the same bits (final.csv, series.csv): a bonded block, the
 # uniaxial test and 0.5 ms of the reference impact (also with the shares moved
 # at every other build of the list). A run stopped on 2 ranks restarts on 1 and
-# on 3 to the same bits; a refused folder stops every rank with exit 2
-# (docs/parallel.md).
+# on 3 to the same bits; a divergence one rank finds stops every rank with one
+# rank's line; a refused folder stops every rank with exit 2 (docs/parallel.md).
 source "$(dirname "$0")/common.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
 export OMPI_MCA_rmaps_base_oversubscribe=1
@@ -96,6 +96,34 @@ cp -r "$WORK/stopped" "$WORK/stopped-3"
 mpirun -np 3 "$DEMCRETE" run --restart "$WORK/stopped-3" --threads 1 --quiet || fail "restart on 3 ranks"
 same_as "$WORK/whole" "$WORK/stopped" "stopped on 2 ranks, continued on 1"
 same_as "$WORK/whole" "$WORK/stopped-3" "stopped on 2 ranks, continued on 3"
+passed=$((passed + 1))
+
+# A divergence one rank alone finds (DEMCRETE_TEST_NAN_AT_STEP: the last DE, which
+# the last rank steps, turns NaN after that step): every rank stops at the next
+# series row, exit 3, with one rank's line and series.csv. At step 20, a row, only
+# that DE is NaN; from step 15 it has spread by the row, across the ranks' border.
+for at in 20 15; do
+  export DEMCRETE_TEST_NAN_AT_STEP=$at
+  status=0
+  "$DEMCRETE" run "${block_args[@]}" --out "$WORK/nan-$at-1" --threads 1 --quiet --set simulation.vtk_every=-1 \
+    2> "$WORK/nan-1.txt" || status=$?
+  [ "$status" -eq 3 ] || fail "NaN after step $at, 1 rank: exit $status, not 3"
+  head -1 "$WORK/nan-1.txt" | grep -q "^error: diverged at step 20, t = .*: DE " || fail "NaN: $(head -1 "$WORK/nan-1.txt")"
+  if [ "$at" = 20 ]; then
+    grep -q ": DE 13499 velocity (.*nan" "$WORK/nan-1.txt" || fail "NaN after step 20: $(head -1 "$WORK/nan-1.txt")"
+  fi
+  for ranks in 2 3; do
+    status=0
+    timeout 300 mpirun -np "$ranks" "$DEMCRETE" run "${block_args[@]}" --out "$WORK/nan-$at-$ranks" --threads 1 \
+      --quiet --set simulation.vtk_every=-1 2> "$WORK/nan-n.txt" || status=$?
+    [ "$status" -eq 3 ] || fail "NaN after step $at, $ranks ranks: exit $status, not 3"
+    [ "$(head -1 "$WORK/nan-n.txt" | sed "s|$WORK/nan-$at-$ranks|OUT|")" = \
+      "$(head -1 "$WORK/nan-1.txt" | sed "s|$WORK/nan-$at-1|OUT|")" ] ||
+      fail "NaN after step $at, $ranks ranks: $(head -1 "$WORK/nan-n.txt")"
+    cmp "$WORK/nan-$at-1/series.csv" "$WORK/nan-$at-$ranks/series.csv" || fail "NaN after step $at, $ranks ranks: series.csv"
+  done
+done
+unset DEMCRETE_TEST_NAN_AT_STEP
 passed=$((passed + 1))
 
 # Bad input on 2 ranks: one line first, exit 2, nothing left behind by the other rank.
