@@ -12,6 +12,7 @@
 
 #include "core/link_kernel.hpp"
 #include "core/parallel.hpp"
+#include "laws/interaction_step.hpp"
 #include "laws/contact_law.hpp"
 #include "laws/steel_law.hpp"
 
@@ -152,6 +153,112 @@ TEST(LinkKernel, LanesLeavingTheElasticBranchAreLeftToTheGeneralLaw) {
     for (int l = 0; l < kLinkBatch; ++l) k.batch.lane[l] = l % 2 ? kVirginLink : kGeneralLane;
     link_batch_kernel(k.context, k.batch);
     for (int l = 0; l < kLinkBatch; ++l) EXPECT_EQ(k.batch.fast[l], l % 2 ? kVirginLink : kGeneralLane) << "lane " << l;
+  }
+}
+
+// Links cracked in tension (Softening, w_max > 0, never past delta1), each lane at
+// an opening u = D - D_init and a w_max in units of its own w_t. Returns each
+// lane's history, as the force loop holds it before the step.
+std::vector<LinkHistory> make_cracked(KernelCase& k, const double (&opening_wt)[kLinkBatch],
+                                      const double (&max_wt)[kLinkBatch]) {
+  std::vector<LinkHistory> history(kLinkBatch);
+  k.batch.has_cracked = true;
+  for (int l = 0; l < kLinkBatch; ++l) {
+    const double ri = k.r[0], rj = k.r[l + 1];
+    const double distance = (k.x[l + 1] - k.x[0]).norm();
+    const double w_t = concrete_link_constants(ri, rj, distance, k.material).tensile_opening;  // F_t / K_n
+    k.batch.d_init[l] = distance - opening_wt[l] * w_t;
+    k.batch.lane[l] = kCrackedLink;
+    k.batch.max_opening_before[l] = max_wt[l] * w_t;
+    LinkHistory& h = history[l];
+    h.kind = InteractionKind::ConcreteLink;
+    h.state = LinkState::Softening;
+    h.flags = kEverSoftened | kWasCohesive;
+    h.d_init = k.batch.d_init[l];
+    h.max_opening = k.batch.max_opening_before[l];
+    // The force at the last step on its own branch: the law at the same opening.
+    LinkHistory probe = h;
+    const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, k.material);
+    k.batch.normal_force_before[l] = concrete_normal_force(c, probe, opening_wt[l] * w_t);
+  }
+  return history;
+}
+
+TEST(LinkKernel, CrackedLanesMatchTheGeneralLawBitForBit) {
+  // On the softening line (u past w_max > w_t), on the secant below w_max, and
+  // closed (u < 0, above -delta1 = -10 w_t with gamma_t = 0.1), with a shear
+  // inside the limit.
+  const double opening_wt[kLinkBatch] = {1.5, 2.0, 3.0, 5.5, 1.0, 0.5, 0.1, 2.5,
+                                         -0.5, -2.0, -5.0, 1.2, 4.0, 0.8, -0.1, 3.5};
+  const double max_wt[kLinkBatch] = {1.2, 1.5, 2.0, 5.0, 4.0, 3.0, 2.0, 5.0,
+                                     3.0, 1.5, 2.0, 1.1, 3.9, 1.0, 4.5, 3.6};
+  KernelCase k(0.0, 1.0, 11);
+  std::vector<LinkHistory> history = make_cracked(k, opening_wt, max_wt);
+  link_batch_kernel(k.context, k.batch);
+  const InteractionLaw law = interaction_law(test_concrete(), SteelParams{}, k.material.tan_friction);
+  int softened = 0;
+  for (int l = 0; l < kLinkBatch; ++l) {
+    const LinkBatch& b = k.batch;
+    ASSERT_EQ(b.fast[l], kCrackedLink) << "lane " << l;
+    // The general path, fed with the kernel's kinematics (as the force loop does).
+    InteractionKinematics q;
+    q.distance = b.distance[l];
+    q.distance_prev = b.distance_prev[l];
+    q.tangential_increment = lane(b.tangential_increment, l);
+    q.rotation_increment = lane(b.rotation_increment, l);
+    q.radius_i = b.radius_i[l];
+    q.radius_j = b.radius_j[l];
+    q.contact_young = k.material.young_pa;
+    LinkHistory h = history[l];
+    Vec3 shear = lane(b.shear, l), moment = lane(b.moment, l);
+    double normal_force = b.normal_force_before[l];
+    InteractionEnergy energy;
+    ASSERT_TRUE(interaction_step(law, q, h, shear, moment, normal_force, energy));
+    ASSERT_EQ(h.state, LinkState::Softening) << "lane " << l;
+    EXPECT_EQ(b.normal_force_after[l], normal_force) << "lane " << l;
+    EXPECT_EQ(b.max_opening_after[l], h.max_opening) << "lane " << l;
+    softened += b.max_opening_after[l] > b.max_opening_before[l];
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(b.shear_after[a][l], shear[a]);
+      EXPECT_EQ(b.moment_after[a][l], moment[a]);
+    }
+    EXPECT_EQ(energy.friction, 0.0);
+    EXPECT_EQ(b.plastic[l], energy.plastic) << "lane " << l;
+    EXPECT_EQ(b.stored[l], energy.stored) << "lane " << l;
+    const Vec3 n = lane(b.normal, l);
+    const Vec3 f = -normal_force * n + shear;
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(b.force_on_second[a][l], f[a]);
+    // The force by hand: tension on the softening line F_t - (K_n/zeta)(u - w_t)
+    // past w_max, the secant F(w_max) u / w_max below it, K_n u when closed.
+    const ConcreteLinkConstants c = concrete_link_constants(b.radius_i[l], b.radius_j[l], b.d_init[l], k.material);
+    const double u = b.distance[l] - b.d_init[l], w_max = b.max_opening_before[l];
+    const double on_line = [&](double w) { return c.tensile_strength - c.softening_stiffness * (w - c.tensile_opening); }(
+        std::max(u, w_max));
+    const double expected = u <= 0.0 ? c.normal_stiffness * u : u >= w_max ? on_line : on_line / w_max * u;
+    EXPECT_NEAR(normal_force, expected, 1e-9 * c.tensile_strength) << "lane " << l;
+  }
+  EXPECT_GE(softened, 5);  // the lanes past w_max moved it on
+}
+
+TEST(LinkKernel, CrackedLanesLeavingTheirBranchesAreLeftToTheGeneralLaw) {
+  // Past w_r = w_t (1 + zeta) = 6 w_t (broken), past delta1 = 10 w_t in
+  // compression (onto BC), or sliding: the general path.
+  const double opening_wt[kLinkBatch] = {6.5, 7.0, 10.0, 50.0, -10.5, -12.0, -20.0, -11.0,
+                                         6.5, 7.0, 10.0, 50.0, -10.5, -12.0, -20.0, -11.0};
+  double max_wt[kLinkBatch];
+  for (double& w : max_wt) w = 2.0;
+  {
+    KernelCase k(0.0, 1.0, 12);
+    make_cracked(k, opening_wt, max_wt);
+    link_batch_kernel(k.context, k.batch);
+    for (int l = 0; l < kLinkBatch; ++l) EXPECT_EQ(k.batch.fast[l], kGeneralLane) << "lane " << l;
+  }
+  {
+    const double inside[kLinkBatch] = {1.5, 2.0, 3.0, 5.5, 1.0, 0.5, 0.1, 2.5, -0.5, -2.0, -5.0, 1.2, 4.0, 0.8, -0.1, 3.5};
+    KernelCase k(0.0, 1e9, 13);  // a shear far past C S_int
+    make_cracked(k, inside, max_wt);
+    link_batch_kernel(k.context, k.batch);
+    for (int l = 0; l < kLinkBatch; ++l) EXPECT_EQ(k.batch.fast[l], kGeneralLane) << "sliding lane " << l;
   }
 }
 

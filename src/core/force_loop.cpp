@@ -155,8 +155,9 @@ void Simulation::compute_interaction_forces() {
     // The block's interactions, in store order (by first DE, then second), in
     // batches: the vectorised kernel (core/link_kernel.cpp) computes the
     // kinematics of every interaction of the batch, and the whole step of the
-    // virgin elastic links, of the elastic rebar links and of the frictional
-    // contacts; the general path below takes the other links. Every sum
+    // virgin elastic links, of the links cracked in tension (never hardened), of
+    // the elastic rebar links and of the frictional contacts; the general path
+    // below takes the other interactions. Every sum
     // is then taken in increasing interaction order, as in one scalar pass: a
     // DE's sum gets its `second` terms from the DEs before it in the block, then
     // its own `first` terms.
@@ -178,7 +179,7 @@ void Simulation::compute_interaction_forces() {
       // distance, E and distance test) is behind one (in every lane the test made
       // the loop slower: docs/performance.md).
       int count = 0;
-      bool has_rebar = false, has_contact = false;
+      bool has_rebar = false, has_contact = false, has_cracked = false;
       for (; k_next < k_stop && count < kLinkBatch; ++k_next) {
         const Index k = k_next;
         if (apart_wake[k] > wake_level) continue;  // apart at rest, and still apart
@@ -198,14 +199,20 @@ void Simulation::compute_interaction_forces() {
           batch.moment_before[a][l] = s.moment[k][a];
         }
         batch.normal_force_before[l] = s.normal_force[k];
+        batch.max_opening_before[l] = h.max_opening;
         const bool elastic = h.state == LinkState::Elastic;
         const bool virgin = (h.kind == InteractionKind::ConcreteLink) & elastic & (h.max_closure == 0.0) &
                             (h.max_opening == 0.0);
         const bool rebar = (h.kind == InteractionKind::SteelLink) & elastic & (h.max_closure == 0.0);
+        const bool cracked = (h.kind == InteractionKind::ConcreteLink) & (h.state == LinkState::Softening) &
+                             (h.max_closure == 0.0) & (h.max_opening > 0.0);
         const bool contact = h.kind == InteractionKind::Contact;
         // A contact that has compacted (concrete.contact_hardening) takes the general path.
         const bool simple_contact = contact & (h.max_closure == 0.0);
-        batch.lane[l] = virgin ? kVirginLink : rebar ? kElasticRebar : simple_contact ? kSimpleContact : kGeneralLane;
+        batch.lane[l] = virgin ? kVirginLink
+                        : rebar ? kElasticRebar
+                        : cracked ? kCrackedLink
+                        : simple_contact ? kSimpleContact : kGeneralLane;
         // A contact's zero-force distance and E, under the branch on the kind that
         // the distance test needs anyway (a link lane keeps earlier, finite values,
         // which only the contact law's discarded results see).
@@ -221,12 +228,14 @@ void Simulation::compute_interaction_forces() {
         if (left_out) apart_wake[k] = apart_wake_level(gap, batch.touch[l], max_displacement_, wake_unit);
         count += !left_out;
         has_rebar |= rebar;
+        has_cracked |= cracked;
         has_contact |= contact & !left_out;
       }
       if (count == 0) break;
       batch.count = count;
       batch.has_rebar = has_rebar;
       batch.has_contact = has_contact;
+      batch.has_cracked = has_cracked;
       // Lanes past the end repeat the batch's first interaction, as inactive lanes.
       for (int l = count; l < kLinkBatch; ++l) {
         batch.first[l] = batch.first[0];
@@ -237,6 +246,7 @@ void Simulation::compute_interaction_forces() {
           batch.moment_before[a][l] = batch.moment_before[a][0];
         }
         batch.normal_force_before[l] = batch.normal_force_before[0];
+        batch.max_opening_before[l] = batch.max_opening_before[0];
         batch.touch[l] = batch.touch[0];
         batch.contact_young[l] = batch.contact_young[0];
         batch.lane[l] = kGeneralLane;
@@ -266,6 +276,7 @@ void Simulation::compute_interaction_forces() {
           s.shear_force[k] = Vec3(batch.shear_after[0][l], batch.shear_after[1][l], batch.shear_after[2][l]);
           s.moment[k] = Vec3(batch.moment_after[0][l], batch.moment_after[1][l], batch.moment_after[2][l]);
           s.normal_force[k] = normal_force;
+          if (fast == kCrackedLink) s.history[k].max_opening = batch.max_opening_after[l];  // (still Softening)
           // (A rebar link's sliding term, exactly 0, is left out: adding +0 changes no bit.)
           if (fast == kSimpleContact) terms.friction += batch.friction[l];
           else terms.plastic += batch.plastic[l];

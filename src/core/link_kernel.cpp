@@ -32,6 +32,118 @@ namespace {
   b.normal_force_after[l] = ok ? f_n : b.normal_force_after[l];
 }
 
+// The rest of a concrete link's step once its normal force is known, with
+// interaction_step's arithmetic: the shear and the moment (concrete_shear_moment's,
+// in the frame the first loop turned them into), the energies (the trapezoid work
+// of the normal spring less the change of its stored energy, plus the moment's
+// slip), the forces and torques. Writes lane l where `keep`; false when the shear
+// slides past max(0, C S_int - F tan(phi)) (the general path takes such a lane).
+[[gnu::always_inline]] inline bool link_shear_moment(const LinkKernelContext& c, LinkBatch& b, int l, double force,
+                                                     double stored_before, double stored_after, double opening,
+                                                     double opening_prev, double kn, double inverse_kn,
+                                                     double section, double mean_radius, bool keep) {
+  const ConcreteMaterial& m = c.concrete;
+  const double s0 = b.shear[0][l], s1 = b.shear[1][l], s2 = b.shear[2][l];
+  const double m0 = b.moment[0][l], m1 = b.moment[1][l], m2 = b.moment[2][l];
+  const double ks = m.ks_over_kn * kn;
+  const double shear_limit = std::max(0.0, m.cohesion_pa * section - force * m.tan_friction);
+  const double si0 = -ks * b.tangential_increment[0][l], si1 = -ks * b.tangential_increment[1][l],
+               si2 = -ks * b.tangential_increment[2][l];
+  const double st0 = s0 + si0, st1 = s1 + si1, st2 = s2 + si2;
+  const bool slides = st0 * st0 + st1 * st1 + st2 * st2 > shear_limit * shear_limit;
+  // Moment: limited_spring_increment with limit eta |F| R_avg and stiffness k_r.
+  const double kr = m.rolling_stiffness * ks * mean_radius * mean_radius;
+  const double limit = m.moment_limit * std::abs(force) * mean_radius;
+  const double limit2 = limit * limit;
+  const double before2 = m0 * m0 + m1 * m1 + m2 * m2;
+  // Every quotient is computed in every lane, from a safe denominator where
+  // its lane does not use it, and the result selected.
+  const bool over_before = before2 > limit2;
+  const bool stiff = kr > 0.0;
+  const double slip_before = over_before & stiff ? 0.5 * (before2 - limit2) / (stiff ? kr : 1.0) : 0.0;
+  const double scale_before = over_before ? limit / std::sqrt(over_before ? before2 : 1.0) : 1.0;
+  double mt0 = over_before ? m0 * scale_before : m0;
+  double mt1 = over_before ? m1 * scale_before : m1;
+  double mt2 = over_before ? m2 * scale_before : m2;
+  mt0 += -kr * b.rotation_increment[0][l];
+  mt1 += -kr * b.rotation_increment[1][l];
+  mt2 += -kr * b.rotation_increment[2][l];
+  const double after2 = mt0 * mt0 + mt1 * mt1 + mt2 * mt2;
+  const double magnitude = std::sqrt(after2);
+  const bool over_after = (after2 > limit2) & (magnitude > limit);
+  const double slip_after = over_after & stiff ? limit * (magnitude - limit) / (stiff ? kr : 1.0) : 0.0;
+  const double scale_after = over_after ? limit / (over_after ? magnitude : 1.0) : 1.0;
+  mt0 = over_after ? mt0 * scale_after : mt0;
+  mt1 = over_after ? mt1 * scale_after : mt1;
+  mt2 = over_after ? mt2 * scale_after : mt2;
+  const double moment_dissipated = slip_before + (over_after ? slip_after : 0.0);
+  // Energies, as the general path computes them.
+  const double inverse_ks = inverse_kn * c.inverse_ks_over_kn;
+  const double inverse_mean_radius = m.young_pa * inverse_kn;
+  const double inverse_kr = inverse_ks * c.inverse_beta * inverse_mean_radius * inverse_mean_radius;
+  const double force_prev = b.normal_force_before[l];
+  const double normal_work = 0.5 * (force_prev + force) * (opening - opening_prev);
+  const double normal_dissipated = normal_work - (stored_after - stored_before);
+  const double link_stored = stored_after + 0.5 * (st0 * st0 + st1 * st1 + st2 * st2) * inverse_ks +
+                             0.5 * (mt0 * mt0 + mt1 * mt1 + mt2 * mt2) * inverse_kr;
+  b.plastic[l] = keep ? normal_dissipated + moment_dissipated : b.plastic[l];
+  b.friction[l] = keep ? 0.0 : b.friction[l];  // (a link's dissipation is in `plastic`)
+  b.stored[l] = keep ? link_stored : b.stored[l];
+  set_forces(b, l, force, st0, st1, st2, mt0, mt1, mt2, keep);
+  return !slides;
+}
+
+// The kCrackedLink lanes, from the kinematics of the first loop: a concrete link
+// cracked in tension (Softening, w_max > 0) and never past delta1, so that
+// delta_p = 0 and w = u, which stays unbroken, off BC and inside its Mohr-Coulomb
+// limit: concrete_normal_force on the softening line, its secant or AB, and
+// concrete_stored_energy at this step's and the last step's positions (the
+// history before the step for the latter), in interaction_step's order. Run only
+// for the batches that hold one.
+[[gnu::always_inline]] inline void cracked_lanes(const LinkKernelContext& c, LinkBatch& b, double compression_bound) {
+  const ConcreteMaterial& m = c.concrete;
+  const double half_pi = 0.5 * kPi;
+#pragma omp simd
+  for (int l = 0; l < kLinkBatch; ++l) {
+    const double ri = b.radius_i[l], rj = b.radius_j[l];
+    // concrete_link_constants
+    const double mean_radius = 0.5 * (ri + rj);
+    const double section = half_pi * (ri * ri + rj * rj);
+    const double kn = m.young_pa * mean_radius;
+    const double inverse_kn = 1.0 / kn;
+    const double yield_force = m.sigma_c1_pa * section;
+    const double yield_closure = yield_force * inverse_kn;
+    const double tensile_strength = m.tension_ratio * yield_force;
+    const double tensile_opening = tensile_strength * inverse_kn;
+    const double rupture_opening = tensile_opening * m.rupture_factor;
+    const double softening_stiffness = kn * m.inverse_softening;
+    const double opening = b.distance[l] - b.d_init[l], opening_prev = b.distance_prev[l] - b.d_init[l];
+    // w = u + delta_p with delta_p = 0 (never hardened); from D_init the same value.
+    const double w = opening + 0.0, w_prev = opening_prev + 0.0;
+    const double max_before = b.max_opening_before[l];
+    bool ok = b.lane[l] == kCrackedLink;
+    ok &= !(-opening > yield_closure * compression_bound) & !(-opening_prev > yield_closure * compression_bound);
+    ok &= !(w > rupture_opening) & !(w_prev > rupture_opening);  // broken (also the probe at the last positions)
+    // The secant through the tensile origin and (w_max, F(w_max)).
+    const double secant = (tensile_strength - softening_stiffness * (max_before - tensile_opening)) /
+                          (max_before > 0.0 ? max_before : 1.0);
+    const bool softens = (w > tensile_opening) & (w >= max_before);
+    const double force = w <= 0.0 ? kn * w
+                         : softens ? tensile_strength - softening_stiffness * (w - tensile_opening)
+                                   : secant * w;
+    const bool softened_before = (w_prev > tensile_opening) & (w_prev >= max_before);
+    const double force_at_prev = w_prev <= 0.0 ? kn * w_prev
+                                 : softened_before ? tensile_strength - softening_stiffness * (w_prev - tensile_opening)
+                                                   : secant * w_prev;
+    const double stored_before = 0.5 * force_at_prev * w_prev;
+    const double stored_after = 0.5 * force * w;
+    ok &= link_shear_moment(c, b, l, force, stored_before, stored_after, opening, opening_prev, kn, inverse_kn,
+                            section, mean_radius, ok);
+    b.max_opening_after[l] = softens ? w : max_before;
+    b.fast[l] = ok ? kCrackedLink : b.fast[l];
+  }
+}
+
 // The kSimpleContact lanes, from the kinematics of the first loop: a frictional
 // contact (frictional_contact, laws/contact_law.hpp), with K_n = E R_avg as
 // contact_kn computes it; its moment stays as stored. Run only for the batches
@@ -241,59 +353,17 @@ void link_batch_kernel(const LinkKernelContext& c, LinkBatch& b) {
     ok &= !(-opening > yield_force * inverse_kn * compression_bound);  // onto BC
     ok &= !(opening > m.tension_ratio * yield_force * inverse_kn);  // past w_t
     const double force = kn * (opening + 0.0);
-    const double ks = m.ks_over_kn * kn;
-    const double shear_limit = std::max(0.0, m.cohesion_pa * section - force * m.tan_friction);
-    const double si0 = -ks * ti0, si1 = -ks * ti1, si2 = -ks * ti2;
-    const double st0 = s0 + si0, st1 = s1 + si1, st2 = s2 + si2;
-    ok &= !(st0 * st0 + st1 * st1 + st2 * st2 > shear_limit * shear_limit);  // slides
-    // Moment: limited_spring_increment with limit eta |F| R_avg and stiffness k_r.
-    const double kr = m.rolling_stiffness * ks * mean_radius * mean_radius;
-    const double limit = m.moment_limit * std::abs(force) * mean_radius;
-    const double limit2 = limit * limit;
-    const double before2 = m0 * m0 + m1 * m1 + m2 * m2;
-    // Every quotient is computed in every lane, from a safe denominator where
-    // its lane does not use it, and the result selected.
-    const bool over_before = before2 > limit2;
-    const bool stiff = kr > 0.0;
-    const double slip_before = over_before & stiff ? 0.5 * (before2 - limit2) / (stiff ? kr : 1.0) : 0.0;
-    const double scale_before = over_before ? limit / std::sqrt(over_before ? before2 : 1.0) : 1.0;
-    double mt0 = over_before ? m0 * scale_before : m0;
-    double mt1 = over_before ? m1 * scale_before : m1;
-    double mt2 = over_before ? m2 * scale_before : m2;
-    mt0 += -kr * ri0;
-    mt1 += -kr * ri1;
-    mt2 += -kr * ri2;
-    const double after2 = mt0 * mt0 + mt1 * mt1 + mt2 * mt2;
-    const double magnitude = std::sqrt(after2);
-    const bool over_after = (after2 > limit2) & (magnitude > limit);
-    const double slip_after = over_after & stiff ? limit * (magnitude - limit) / (stiff ? kr : 1.0) : 0.0;
-    const double scale_after = over_after ? limit / (over_after ? magnitude : 1.0) : 1.0;
-    mt0 = over_after ? mt0 * scale_after : mt0;
-    mt1 = over_after ? mt1 * scale_after : mt1;
-    mt2 = over_after ? mt2 * scale_after : mt2;
-    const double moment_dissipated = slip_before + (over_after ? slip_after : 0.0);
-    // Energies, as the general path computes them.
-    const double inverse_ks = inverse_kn * c.inverse_ks_over_kn;
-    const double inverse_mean_radius = m.young_pa * inverse_kn;
-    const double inverse_kr = inverse_ks * c.inverse_beta * inverse_mean_radius * inverse_mean_radius;
     const double stored_before = 0.5 * kn * opening_prev * opening_prev;
     const double stored_after = 0.5 * kn * opening * opening;
-    const double force_prev = b.normal_force_before[l];
-    const double normal_work = 0.5 * (force_prev + force) * (opening - opening_prev);
-    const double normal_dissipated = normal_work - (stored_after - stored_before);
-    b.plastic[l] = normal_dissipated + moment_dissipated;
-    const double link_stored = stored_after + 0.5 * (st0 * st0 + st1 * st1 + st2 * st2) * inverse_ks +
-                               0.5 * (mt0 * mt0 + mt1 * mt1 + mt2 * mt2) * inverse_kr;
-
+    ok &= link_shear_moment(c, b, l, force, stored_before, stored_after, opening, opening_prev, kn, inverse_kn, section,
+                            mean_radius, true);
     b.fast[l] = ok ? kVirginLink : kGeneralLane;
-    b.friction[l] = 0.0;  // (a link's dissipation is in `plastic`)
-    b.stored[l] = link_stored;
-    set_forces(b, l, force, st0, st1, st2, mt0, mt1, mt2);
   }
   if (b.has_contact) {
     if (m.contact_moment) contact_lanes<true>(c, b);
     else contact_lanes<false>(c, b);
   }
+  if (b.has_cracked) cracked_lanes(c, b, compression_bound);
   if (!b.has_rebar) return;
 
   // Rebar links (SPEC 3.6) that have never yielded, from the kinematics above.

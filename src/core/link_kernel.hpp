@@ -23,8 +23,14 @@
 // steel_shear_moment and steel_stored_energy (laws/steel_law.hpp) on that
 // branch, in the same order.
 //
+// And, in a loop run only when the batch holds some, the concrete links that have
+// cracked in tension but never been past delta1 (in the impacts, most of the
+// links with a history), while they stay unbroken and off BC, inside their
+// Mohr-Coulomb limit: concrete_normal_force on the softening line, its secant or
+// AB, and concrete_stored_energy, as interaction_step calls them.
+//
 // What leaves these branches (a link past delta1 or w_t, a link that slides, a
-// link with a history, a rebar link that yields) is marked
+// link hardened before, a rebar link that yields) is marked
 // `fast = kGeneralLane`, and the caller's general path takes it from the
 // kinematics.
 #pragma once
@@ -43,10 +49,13 @@ inline constexpr std::int32_t kGeneralLane = 0;    // the general law
 inline constexpr std::int32_t kVirginLink = 1;     // a concrete link, Elastic, never past delta1 or w_t
 inline constexpr std::int32_t kSimpleContact = 2;  // a contact, with `touch` and `contact_young` given
 inline constexpr std::int32_t kElasticRebar = 4;   // a rebar link, Elastic (never yielded), LinkBatch::has_rebar set
+inline constexpr std::int32_t kCrackedLink = 5;    // a concrete link, Softening, w_max > 0, never past delta1,
+                                                   // with max_opening_before given and LinkBatch::has_cracked set
 // LinkBatch::fast, what the kernel did: kGeneralLane (nothing), kVirginLink
 // (the link stayed on AB/AE inside its limit), kSimpleContact (a contact that
 // touches), kElasticRebar (the rebar link stayed elastic, unbroken, its shear
-// and moment inside their limits), or
+// and moment inside their limits), kCrackedLink (the cracked link stayed
+// unbroken, off BC, inside its limit; its new w_max in max_opening_after), or
 inline constexpr std::int32_t kSeparatedContact = 3;  // a contact apart: no force, its shear released
 
 // The kernel reads and writes arrays of Vec3 as xyz triples of doubles.
@@ -76,16 +85,18 @@ struct LinkBatch {
   int count = 0;
   bool has_rebar = false;           // some lane is kElasticRebar: the kernel runs the rebar law too
   bool has_contact = false;         // some lane is kSimpleContact: the kernel runs the contact law too
+  bool has_cracked = false;         // some lane is kCrackedLink: the kernel runs the cracked links too
   Index index[kLinkBatch];          // the interactions (store indices, increasing)
   Index first[kLinkBatch];          // DE i
   Index second[kLinkBatch];         // DE j
   double d_init[kLinkBatch];        // m (unused for a contact)
-  std::int32_t lane[kLinkBatch];     // kGeneralLane, kVirginLink, kSimpleContact or kElasticRebar
+  std::int32_t lane[kLinkBatch];     // kGeneralLane, kVirginLink, kSimpleContact, kElasticRebar or kCrackedLink
   double touch[kLinkBatch];          // m, kSimpleContact: the contact's zero-force distance
   double contact_young[kLinkBatch];  // Pa, kSimpleContact: E of its K_n = E R_avg
   double shear_before[3][kLinkBatch];   // N, stored shear force
   double moment_before[3][kLinkBatch];  // N m, stored moment
   double normal_force_before[kLinkBatch];  // N, at the last step
+  double max_opening_before[kLinkBatch];   // m, kCrackedLink: w_max, the largest opening past w_t
   // Kinematics, every lane.
   double normal[3][kLinkBatch];     // n from i to j
   double shear[3][kLinkBatch];      // the stored shear turned with the frame, in the tangent plane
@@ -100,6 +111,7 @@ struct LinkBatch {
   double shear_after[3][kLinkBatch];      // N, the new stored shear
   double moment_after[3][kLinkBatch];     // N m, the new stored moment
   double normal_force_after[kLinkBatch];  // N
+  double max_opening_after[kLinkBatch];   // m, kCrackedLink: w_max after the step
   double force_on_second[3][kLinkBatch];  // N, -F n + F_s (the first DE gets minus this)
   double torque_on_first[3][kLinkBatch];  // N m, -(a_i n x F_s + M)
   double torque_on_second[3][kLinkBatch];  // N m, M - a_j n x F_s
