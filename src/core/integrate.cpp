@@ -59,6 +59,10 @@ void Simulation::integrate() {
     Partial& part = partial[block];
     auto& acc = part.acc;
     IntegrateTerms terms;
+    // The regions' sums in registers: each DE's term goes to its region's, +0 to
+    // the others' (x - +0 is x, bit for bit), rather than to an array indexed by
+    // the region, whose every update would wait for the last one's store.
+    double region0 = 0.0, region1 = 0.0, region2 = 0.0, region3 = 0.0;
     for (std::size_t chunk = begin; chunk < end; chunk += kIntegrateChunk) {
       const int count = static_cast<int>(std::min(kIntegrateChunk, end - chunk));
       integrate_chunk(context, chunk, count, terms);
@@ -66,12 +70,20 @@ void Simulation::integrate() {
       for (int q = 0; q < count; ++q) {
         acc.kinetic += terms.kinetic[q];
         acc.damping -= terms.damping[q];
-        if (region) part.damping_by_region[region[chunk + q] & 3u] -= terms.damping[q];
+        if (region) {
+          const unsigned r = region[chunk + q] & 3u;
+          const double d = terms.damping[q];
+          region0 -= r == 0 ? d : 0.0;
+          region1 -= r == 1 ? d : 0.0;
+          region2 -= r == 2 ? d : 0.0;
+          region3 -= r == 3 ? d : 0.0;
+        }
         acc.gravity_work += terms.gravity[q];
         acc.boundary_work -= terms.boundary[q];
         part.max_speed2 = std::max(part.max_speed2, terms.speed2[q]);
       }
     }
+    part.damping_by_region = {region0, region1, region2, region3};
   });
   if (!rank_des_.empty()) {  // every rank's block sums, to be added in block order
     std::vector<std::size_t> pieces(rank_des_.size());
