@@ -76,10 +76,14 @@ void Simulation::compute_body_contact_forces() {
   const double ks_over_kn = params.concrete.ks_over_kn;
   const double step = first_evaluation_ ? 0.0 : dt;
   const long n = static_cast<long>(body_contacts.size());
+  // On several ranks, the contacts of this rank's DEs (share_body_contacts gives
+  // every rank the others').
+  const std::size_t own_begin = rank_begin(), own_end = rank_end();
 #pragma omp parallel for schedule(static)
   for (long c = 0; c < n; ++c) {
     BodyContact& bc = body_contacts[c];
     const Index p = bc.particle;
+    if (p < own_begin || p >= own_end) continue;
     const double radius = P.radius[p];
     double distance;
     Vec3 normal;  // from the body to the DE

@@ -136,10 +136,10 @@ void Simulation::assign_ranks() {
     set_route(border_interactions_, to, from);
     border_des_at_ = -1;
   }
-  if (border_des_at_ == rebuild_count + body_rebuild_count) return;
+  if (border_des_at_ == rebuild_count) return;
   // The DEs another rank reads: the ends of the border interactions (the force
-  // loop reads `second`, the gather `first`), and every DE touching a wall or
-  // body, which every rank reads (every rank computes those contacts).
+  // loop reads `second`, the gather `first`). The wall and body contacts are
+  // computed by their DEs' ranks and shared as contacts (share_body_contacts).
   const BorderRoute& links = border_interactions_;
   std::vector<std::pair<int, Index>> to, from;
   each_item(links.send_peer, links.send_begin, links.send_item, [&](int r, Index k) {
@@ -150,17 +150,9 @@ void Simulation::assign_ranks() {
     to.emplace_back(r, s.second[k]);
     from.emplace_back(r, s.first[k]);
   });
-  for (const BodyContact& bc : body_contacts) {
-    if (const int r = owner(bc.particle); r != rank_) {
-      from.emplace_back(r, bc.particle);
-    } else {
-      for (int d = 0; d < ranks; ++d)
-        if (d != rank_) to.emplace_back(d, bc.particle);
-    }
-  }
   BorderRoute& route = border_des_;
   set_route(route, to, from);
-  border_des_at_ = rebuild_count + body_rebuild_count;
+  border_des_at_ = rebuild_count;
   // What a step sends, over all ranks (summary.json).
   std::vector<unsigned long long> sent = {links.send_item.size(), route.send_item.size(),
                                           links.send_peer.size() + route.send_peer.size()};
@@ -253,6 +245,31 @@ void Simulation::share_interaction_state() {
   // is copied only when the whole store is read (share_state).
   send_interaction_state(border_interactions_);
   state_shared_ = forces_shared_ = false;  // the gather is still to come
+}
+
+void Simulation::share_body_contacts() {
+  if (rank_des_.empty() || body_contacts.empty()) return;  // (every rank holds the same list)
+  // Each rank has computed the contacts of its own DEs; every rank sums them all
+  // on the walls and bodies, in list order. Copied in pieces by owner: the
+  // contacts of rank 0's DEs in list order, then rank 1's, ...
+  const int ranks = static_cast<int>(rank_des_.size()) - 1;
+  const std::size_t n = body_contacts.size();
+  std::vector<int> owner(n);
+  std::vector<std::size_t> begin(ranks + 1, 0);
+  for (std::size_t c = 0; c < n; ++c) {
+    owner[c] = static_cast<int>(std::upper_bound(rank_des_.begin(), rank_des_.end(),
+                                                 static_cast<std::size_t>(body_contacts[c].particle)) -
+                                rank_des_.begin()) - 1;
+    ++begin[owner[c] + 1];
+  }
+  for (int r = 0; r < ranks; ++r) begin[r + 1] += begin[r];
+  std::vector<std::size_t> slot(n), next(begin.begin(), begin.end() - 1);
+  for (std::size_t c = 0; c < n; ++c) slot[c] = next[owner[c]]++;
+  std::vector<BodyContact> by_owner(n);
+  for (std::size_t c = 0; c < n; ++c)
+    if (owner[c] == rank_) by_owner[slot[c]] = body_contacts[c];
+  comm::share_pieces(by_owner, begin);
+  for (std::size_t c = 0; c < n; ++c) body_contacts[c] = by_owner[slot[c]];
 }
 
 void Simulation::share_kinematics() {

@@ -133,6 +133,7 @@ void Simulation::step() {
     compute_interaction_forces();   // core/force_loop.cpp
     share_interaction_state();      // core/decomposition.cpp
     compute_body_contact_forces();  // core/body_contacts.cpp
+    share_body_contacts();          // core/decomposition.cpp
     gather_forces();                // core/force_loop.cpp
     first_evaluation_ = false;
   }

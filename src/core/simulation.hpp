@@ -99,8 +99,9 @@ class Simulation {
   // At the last assignment of the shares (0 on one rank), over all ranks: the
   // interaction records sent in a step (the interactions between two ranks'
   // DEs), the DE records (the DEs another rank reads in the step, once for each
-  // rank that reads them: the ends of those interactions, and the DEs touching a
-  // wall or body, which every rank reads), and the messages carrying them.
+  // rank that reads them: the ends of those interactions), and the messages
+  // carrying them (the wall and body contacts, shared among all ranks, are not
+  // counted).
   std::size_t border_interaction_count() const { return border_interaction_records_; }
   std::size_t border_de_count() const { return border_de_records_; }
   std::size_t border_message_count() const { return border_messages_; }
@@ -164,6 +165,8 @@ class Simulation {
   // changed rank, from its old rank to its new one.
   void migrate_interaction_state(const std::vector<std::size_t>& old_shares);
   void share_interaction_state();
+  // After the wall and body contacts: each rank's (those of its DEs) to every rank.
+  void share_body_contacts();
   void share_kinematics();
   std::size_t rank_begin() const { return rank_des_.empty() ? 0 : rank_des_[rank_]; }
   std::size_t rank_end() const { return rank_des_.empty() ? particles.size() : rank_des_[rank_ + 1]; }
@@ -201,14 +204,14 @@ class Simulation {
   // The interactions between two ranks' DEs, from the rank that steps them (its
   // DE is `first`) to the one whose gather reads them (it steps `second`).
   BorderRoute border_interactions_;
-  // The DEs another rank reads in the step, to each rank that reads them; set
-  // again when a wall's or body's contact list is built.
+  // The DEs another rank reads in the step (the ends of the border
+  // interactions), to each rank that reads them.
   BorderRoute border_des_;
   // Sends the state (history, forces, moment) of a route's interactions.
   void send_interaction_state(const BorderRoute& route);
   // Records and messages of one step's two exchanges, over all ranks.
   std::size_t border_interaction_records_ = 0, border_de_records_ = 0, border_messages_ = 0;
-  std::int64_t border_des_at_ = -1;  // body_rebuild_count + rebuild_count at that build
+  std::int64_t border_des_at_ = -1;  // rebuild_count at that build
   // Every rank's interactions, DE forces and torques, and DE positions,
   // velocities and spins copied here since the last step.
   bool state_shared_ = true, forces_shared_ = true, kinematics_shared_ = true;
