@@ -80,68 +80,68 @@ void each_item(const std::vector<int>& peer, const std::vector<std::size_t>& beg
 
 }  // namespace
 
+int Simulation::rank_of(Index p) const {
+  return static_cast<int>(std::upper_bound(rank_des_.begin(), rank_des_.end(), static_cast<std::size_t>(p)) -
+                          rank_des_.begin()) - 1;
+}
+
 void Simulation::assign_ranks() {
   const int ranks = comm::ranks();
   if (ranks <= 1) return;
   const std::size_t n = particles.size();
   const InteractionStore& s = interactions;
-  const auto owner = [&](Index p) {
-    return static_cast<int>(std::upper_bound(rank_des_.begin(), rank_des_.end(), static_cast<std::size_t>(p)) -
-                            rank_des_.begin()) - 1;
-  };
-  if (ranks_assigned_at_ != rebuild_count || rank_des_.empty() || rank_des_.back() != n) {
-    rank_ = comm::rank();
-    // Whole blocks of kBlock DEs (the integration's sums, core/integrate.cpp; the
-    // force loop's blocks divide them), each weighed by its interactions and DEs,
-    // shared out in order so that each rank gets about the same weight. The same
-    // store on every rank gives the same shares on every rank.
-    const std::size_t units = block_count(n);
-    std::vector<double> before(units + 1, 0.0);
-    for (std::size_t u = 0; u < units; ++u) {
-      const std::size_t lo = u * kBlock, hi = std::min(n, lo + kBlock);
-      const double work = static_cast<double>(s.first_offset[hi] - s.first_offset[lo]) +
-                          static_cast<double>(s.second_offset[hi] - s.second_offset[lo]);
-      before[u + 1] = before[u] + work + static_cast<double>(hi - lo);
-    }
-    const std::vector<std::size_t> old_shares = ranks_current() ? rank_des_ : std::vector<std::size_t>();
-    rank_des_.assign(ranks + 1, n);
-    rank_des_[0] = 0;
-    for (int r = 1; r < ranks; ++r) {
-      const double target = before[units] * r / ranks;
-      const auto u = static_cast<std::size_t>(std::lower_bound(before.begin(), before.end(), target) - before.begin());
-      rank_des_[r] = std::min(n, std::max(rank_des_[r - 1], u * kBlock));
-    }
-    // For the tests (DEMCRETE_TEST_MOVE_SHARES=1, docs/parallel.md): at every
-    // other build each cut one block further, so that DEs change rank often,
-    // which must change no bit.
-    static const bool move_for_tests = [] {
-      const char* v = std::getenv("DEMCRETE_TEST_MOVE_SHARES");
-      return v && std::string(v) == "1";
-    }();
-    if (move_for_tests && rebuild_count % 2 == 1)
-      for (int r = 1; r < ranks; ++r) rank_des_[r] = std::min(n, std::max(rank_des_[r - 1], rank_des_[r] + kBlock));
-    ranks_assigned_at_ = rebuild_count;
-    if (!old_shares.empty()) migrate_interaction_state(old_shares);
-    // The border: the interactions between this rank's DEs and another's. Since
-    // first < second, the rank that steps one (it steps `first`) comes before
-    // the rank whose gather reads it (it steps `second`).
-    std::vector<std::pair<int, Index>> to, from;
-    for (std::size_t k = s.first_offset[rank_des_[rank_]]; k < s.first_offset[rank_des_[rank_ + 1]]; ++k)
-      if (const int r = owner(s.second[k]); r != rank_) to.emplace_back(r, static_cast<Index>(k));
-    for (std::size_t p = rank_des_[rank_]; p < rank_des_[rank_ + 1]; ++p)
-      for (std::size_t e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e) {
-        const Index k = s.second_list[e];
-        if (const int r = owner(s.first[k]); r != rank_) from.emplace_back(r, k);
-      }
-    set_route(border_interactions_, to, from);
-    border_des_at_ = -1;
+  // The shares, and the routes between them, are those of this build of the list.
+  if (ranks_assigned_at_ == rebuild_count && !rank_des_.empty() && rank_des_.back() == n) return;
+  rank_ = comm::rank();
+  // Whole blocks of kBlock DEs (the integration's sums, core/integrate.cpp; the
+  // force loop's blocks divide them), each weighed by its interactions and DEs,
+  // shared out in order so that each rank gets about the same weight. The same
+  // store on every rank gives the same shares on every rank.
+  const std::size_t units = block_count(n);
+  std::vector<double> before(units + 1, 0.0);
+  for (std::size_t u = 0; u < units; ++u) {
+    const std::size_t lo = u * kBlock, hi = std::min(n, lo + kBlock);
+    const double work = static_cast<double>(s.first_offset[hi] - s.first_offset[lo]) +
+                        static_cast<double>(s.second_offset[hi] - s.second_offset[lo]);
+    before[u + 1] = before[u] + work + static_cast<double>(hi - lo);
   }
-  if (border_des_at_ == rebuild_count) return;
+  const std::vector<std::size_t> old_shares = ranks_current() ? rank_des_ : std::vector<std::size_t>();
+  rank_des_.assign(ranks + 1, n);
+  rank_des_[0] = 0;
+  for (int r = 1; r < ranks; ++r) {
+    const double target = before[units] * r / ranks;
+    const auto u = static_cast<std::size_t>(std::lower_bound(before.begin(), before.end(), target) - before.begin());
+    rank_des_[r] = std::min(n, std::max(rank_des_[r - 1], u * kBlock));
+  }
+  // For the tests (DEMCRETE_TEST_MOVE_SHARES=1, docs/parallel.md): at every
+  // other build each cut one block further, so that DEs change rank often,
+  // which must change no bit.
+  static const bool move_for_tests = [] {
+    const char* v = std::getenv("DEMCRETE_TEST_MOVE_SHARES");
+    return v && std::string(v) == "1";
+  }();
+  if (move_for_tests && rebuild_count % 2 == 1)
+    for (int r = 1; r < ranks; ++r) rank_des_[r] = std::min(n, std::max(rank_des_[r - 1], rank_des_[r] + kBlock));
+  ranks_assigned_at_ = rebuild_count;
+  if (!old_shares.empty()) migrate_interaction_state(old_shares);
+  // The border: the interactions between this rank's DEs and another's. Since
+  // first < second, the rank that steps one (it steps `first`) comes before
+  // the rank whose gather reads it (it steps `second`).
+  std::vector<std::pair<int, Index>> to, from;
+  for (std::size_t k = s.first_offset[rank_des_[rank_]]; k < s.first_offset[rank_des_[rank_ + 1]]; ++k)
+    if (const int r = rank_of(s.second[k]); r != rank_) to.emplace_back(r, static_cast<Index>(k));
+  for (std::size_t p = rank_des_[rank_]; p < rank_des_[rank_ + 1]; ++p)
+    for (std::size_t e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e) {
+      const Index k = s.second_list[e];
+      if (const int r = rank_of(s.first[k]); r != rank_) from.emplace_back(r, k);
+    }
+  set_route(border_interactions_, to, from);
   // The DEs another rank reads: the ends of the border interactions (the force
   // loop reads `second`, the gather `first`). The wall and body contacts are
   // computed by their DEs' ranks and shared as contacts (share_body_contacts).
   const BorderRoute& links = border_interactions_;
-  std::vector<std::pair<int, Index>> to, from;
+  to.clear();
+  from.clear();
   each_item(links.send_peer, links.send_begin, links.send_item, [&](int r, Index k) {
     to.emplace_back(r, s.first[k]);
     from.emplace_back(r, s.second[k]);
@@ -152,7 +152,6 @@ void Simulation::assign_ranks() {
   });
   BorderRoute& route = border_des_;
   set_route(route, to, from);
-  border_des_at_ = rebuild_count;
   // What a step sends, over all ranks (summary.json).
   std::vector<unsigned long long> sent = {links.send_item.size(), route.send_item.size(),
                                           links.send_peer.size() + route.send_peer.size()};
@@ -257,9 +256,7 @@ void Simulation::share_body_contacts() {
   std::vector<int> owner(n);
   std::vector<std::size_t> begin(ranks + 1, 0);
   for (std::size_t c = 0; c < n; ++c) {
-    owner[c] = static_cast<int>(std::upper_bound(rank_des_.begin(), rank_des_.end(),
-                                                 static_cast<std::size_t>(body_contacts[c].particle)) -
-                                rank_des_.begin()) - 1;
+    owner[c] = rank_of(body_contacts[c].particle);
     ++begin[owner[c] + 1];
   }
   for (int r = 0; r < ranks; ++r) begin[r + 1] += begin[r];

@@ -32,32 +32,19 @@ namespace {
   b.normal_force_after[l] = ok ? f_n : b.normal_force_after[l];
 }
 
-// The rest of a concrete link's step once its normal force is known, with
-// interaction_step's arithmetic: the shear and the moment (concrete_shear_moment's,
-// in the frame the first loop turned them into), the energies (the trapezoid work
-// of the normal spring less the change of its stored energy, plus the moment's
-// slip), the forces and torques. Writes lane l where `keep`; false when the shear
-// slides past max(0, C S_int - F tan(phi)) (the general path takes such a lane).
-[[gnu::always_inline]] inline bool link_shear_moment(const LinkKernelContext& c, LinkBatch& b, int l, double force,
-                                                     double stored_before, double stored_after, double opening,
-                                                     double opening_prev, double kn, double inverse_kn,
-                                                     double section, double mean_radius, bool keep) {
-  const ConcreteMaterial& m = c.concrete;
-  const double s0 = b.shear[0][l], s1 = b.shear[1][l], s2 = b.shear[2][l];
-  const double m0 = b.moment[0][l], m1 = b.moment[1][l], m2 = b.moment[2][l];
-  const double ks = m.ks_over_kn * kn;
-  const double shear_limit = std::max(0.0, m.cohesion_pa * section - force * m.tan_friction);
-  const double si0 = -ks * b.tangential_increment[0][l], si1 = -ks * b.tangential_increment[1][l],
-               si2 = -ks * b.tangential_increment[2][l];
-  const double st0 = s0 + si0, st1 = s1 + si1, st2 = s2 + si2;
-  const bool slides = st0 * st0 + st1 * st1 + st2 * st2 > shear_limit * shear_limit;
-  // Moment: limited_spring_increment with limit eta |F| R_avg and stiffness k_r.
-  const double kr = m.rolling_stiffness * ks * mean_radius * mean_radius;
-  const double limit = m.moment_limit * std::abs(force) * mean_radius;
+// limited_spring_increment's arithmetic for lane l's moment (the stored one, turned
+// with the frame) with stiffness k_r and limit |M| <= limit: scaled back to the
+// limit if over it, then M - k_r dtheta, scaled back again; and the slip of both.
+// Every quotient is computed in every lane, from a safe denominator where its
+// lane does not use it, and the result selected.
+struct LimitedMoment {
+  double m0, m1, m2;  // N m, after the step
+  double dissipated;  // J
+};
+[[gnu::always_inline]] inline LimitedMoment limited_moment(const LinkBatch& b, int l, double kr, double limit) {
   const double limit2 = limit * limit;
+  const double m0 = b.moment[0][l], m1 = b.moment[1][l], m2 = b.moment[2][l];
   const double before2 = m0 * m0 + m1 * m1 + m2 * m2;
-  // Every quotient is computed in every lane, from a safe denominator where
-  // its lane does not use it, and the result selected.
   const bool over_before = before2 > limit2;
   const bool stiff = kr > 0.0;
   const double slip_before = over_before & stiff ? 0.5 * (before2 - limit2) / (stiff ? kr : 1.0) : 0.0;
@@ -73,10 +60,32 @@ namespace {
   const bool over_after = (after2 > limit2) & (magnitude > limit);
   const double slip_after = over_after & stiff ? limit * (magnitude - limit) / (stiff ? kr : 1.0) : 0.0;
   const double scale_after = over_after ? limit / (over_after ? magnitude : 1.0) : 1.0;
-  mt0 = over_after ? mt0 * scale_after : mt0;
-  mt1 = over_after ? mt1 * scale_after : mt1;
-  mt2 = over_after ? mt2 * scale_after : mt2;
-  const double moment_dissipated = slip_before + (over_after ? slip_after : 0.0);
+  return {over_after ? mt0 * scale_after : mt0, over_after ? mt1 * scale_after : mt1,
+          over_after ? mt2 * scale_after : mt2, slip_before + slip_after};
+}
+
+// The rest of a concrete link's step once its normal force is known, with
+// interaction_step's arithmetic: the shear and the moment (concrete_shear_moment's,
+// in the frame the first loop turned them into), the energies (the trapezoid work
+// of the normal spring less the change of its stored energy, plus the moment's
+// slip), the forces and torques. Writes lane l where `keep`; false when the shear
+// slides past max(0, C S_int - F tan(phi)) (the general path takes such a lane).
+[[gnu::always_inline]] inline bool link_shear_moment(const LinkKernelContext& c, LinkBatch& b, int l, double force,
+                                                     double stored_before, double stored_after, double opening,
+                                                     double opening_prev, double kn, double inverse_kn,
+                                                     double section, double mean_radius, bool keep) {
+  const ConcreteMaterial& m = c.concrete;
+  const double s0 = b.shear[0][l], s1 = b.shear[1][l], s2 = b.shear[2][l];
+  const double ks = m.ks_over_kn * kn;
+  const double shear_limit = std::max(0.0, m.cohesion_pa * section - force * m.tan_friction);
+  const double si0 = -ks * b.tangential_increment[0][l], si1 = -ks * b.tangential_increment[1][l],
+               si2 = -ks * b.tangential_increment[2][l];
+  const double st0 = s0 + si0, st1 = s1 + si1, st2 = s2 + si2;
+  const bool slides = st0 * st0 + st1 * st1 + st2 * st2 > shear_limit * shear_limit;
+  // Moment: limit eta |F| R_avg, stiffness k_r.
+  const double kr = m.rolling_stiffness * ks * mean_radius * mean_radius;
+  const LimitedMoment mt = limited_moment(b, l, kr, m.moment_limit * std::abs(force) * mean_radius);
+  const double mt0 = mt.m0, mt1 = mt.m1, mt2 = mt.m2, moment_dissipated = mt.dissipated;
   // Energies, as the general path computes them.
   const double inverse_ks = inverse_kn * c.inverse_ks_over_kn;
   const double inverse_mean_radius = m.young_pa * inverse_kn;
@@ -193,31 +202,10 @@ template <bool kContactMoment>
     if constexpr (kContactMoment) {
       const double mean_radius = 0.5 * (ri + rj);
       kr = m.rolling_stiffness * contact_ks * mean_radius * mean_radius;
-      const double limit = m.moment_limit * std::abs(contact_force) * mean_radius;
-      const double limit2 = limit * limit;
-      const double m0 = b.moment[0][l], m1 = b.moment[1][l], m2 = b.moment[2][l];
-      const double before2 = m0 * m0 + m1 * m1 + m2 * m2;
-      const bool over_before = before2 > limit2;
+      const LimitedMoment q = limited_moment(b, l, kr, m.moment_limit * std::abs(contact_force) * mean_radius);
+      q0 = q.m0, q1 = q.m1, q2 = q.m2;
+      rolling_dissipated = q.dissipated;
       const bool rolling_stiff = kr > 0.0;
-      const double roll_before =
-          over_before & rolling_stiff ? 0.5 * (before2 - limit2) / (rolling_stiff ? kr : 1.0) : 0.0;
-      const double scale_before = over_before ? limit / std::sqrt(over_before ? before2 : 1.0) : 1.0;
-      double mt0 = over_before ? m0 * scale_before : m0;
-      double mt1 = over_before ? m1 * scale_before : m1;
-      double mt2 = over_before ? m2 * scale_before : m2;
-      mt0 += -kr * b.rotation_increment[0][l];
-      mt1 += -kr * b.rotation_increment[1][l];
-      mt2 += -kr * b.rotation_increment[2][l];
-      const double after2 = mt0 * mt0 + mt1 * mt1 + mt2 * mt2;
-      const double magnitude = std::sqrt(after2);
-      const bool over_after = (after2 > limit2) & (magnitude > limit);
-      const double roll_after =
-          over_after & rolling_stiff ? limit * (magnitude - limit) / (rolling_stiff ? kr : 1.0) : 0.0;
-      const double scale_after = over_after ? limit / (over_after ? magnitude : 1.0) : 1.0;
-      q0 = over_after ? mt0 * scale_after : mt0;
-      q1 = over_after ? mt1 * scale_after : mt1;
-      q2 = over_after ? mt2 * scale_after : mt2;
-      rolling_dissipated = roll_before + roll_after;
       rolling_stored = rolling_stiff ? 0.5 * (q0 * q0 + q1 * q1 + q2 * q2) / (rolling_stiff ? kr : 1.0) : 0.0;
     }
     const double contact_dissipated = 0.0 + release + slide + rolling_dissipated;

@@ -168,6 +168,8 @@ class Simulation {
   // After the wall and body contacts: each rank's (those of its DEs) to every rank.
   void share_body_contacts();
   void share_kinematics();
+  // The rank that steps DE p (the shares assigned).
+  int rank_of(Index p) const;
   std::size_t rank_begin() const { return rank_des_.empty() ? 0 : rank_des_[rank_]; }
   std::size_t rank_end() const { return rank_des_.empty() ? particles.size() : rank_des_[rank_ + 1]; }
   // Moves the walls and the rigid bodies, adds their works, and their kinetic
@@ -211,7 +213,6 @@ class Simulation {
   void send_interaction_state(const BorderRoute& route);
   // Records and messages of one step's two exchanges, over all ranks.
   std::size_t border_interaction_records_ = 0, border_de_records_ = 0, border_messages_ = 0;
-  std::int64_t border_des_at_ = -1;  // rebuild_count at that build
   // Every rank's interactions, DE forces and torques, and DE positions,
   // velocities and spins copied here since the last step.
   bool state_shared_ = true, forces_shared_ = true, kinematics_shared_ = true;
