@@ -165,6 +165,22 @@ void Simulation::compute_interaction_forces() {
     // The interactions between two frozen DEs (fully fixed, at rest: a slab's
     // clamped border) whose last step gave exact zeros are skipped: their terms
     // are +0 or -0, and adding a zero to a sum that starts at +0 changes no bit.
+    //
+    // The `first` DE's sums are kept in registers while its interactions come
+    // (the store is sorted by first, and first < second: nothing else adds to
+    // them meanwhile), and written back when the next DE's begin; the same
+    // additions in the same order, without a store and a reload between two.
+    Index held = static_cast<Index>(begin);
+    Vec3 held_force = Vec3::Zero(), held_torque = Vec3::Zero();
+    const auto hold = [&](Index i) {
+      if (i == held) return;
+      block_force[held - begin] = held_force;
+      block_torque[held - begin] = held_torque;
+      held = i;
+      held_force = block_force[i - begin];
+      held_torque = block_torque[i - begin];
+    };
+    const double wake_at = wake_level;  // (a copy the compiler need not reload)
     LinkBatch batch;
     for (int l = 0; l < kLinkBatch; ++l) {  // finite from the start
       batch.touch[l] = 1.0;
@@ -179,10 +195,9 @@ void Simulation::compute_interaction_forces() {
       // distance, E and distance test) is behind one (in every lane the test made
       // the loop slower: docs/performance.md).
       int count = 0;
-      bool has_rebar = false, has_contact = false, has_cracked = false;
       for (; k_next < k_stop && count < kLinkBatch; ++k_next) {
         const Index k = k_next;
-        if (apart_wake[k] > wake_level) continue;  // apart at rest, and still apart
+        if (apart_wake[k] > wake_at) continue;  // apart at rest, and still apart
         LinkHistory& h = s.history[k];
         const Index i = s.first[k], j = s.second[k];
         if (h.flags & kFrozenAtRest) {
@@ -227,15 +242,9 @@ void Simulation::compute_interaction_forces() {
         const bool left_out = gap >= 0.0;
         if (left_out) apart_wake[k] = apart_wake_level(gap, batch.touch[l], max_displacement_, wake_unit);
         count += !left_out;
-        has_rebar |= rebar;
-        has_cracked |= cracked;
-        has_contact |= contact & !left_out;
       }
       if (count == 0) break;
       batch.count = count;
-      batch.has_rebar = has_rebar;
-      batch.has_contact = has_contact;
-      batch.has_cracked = has_cracked;
       // Lanes past the end repeat the batch's first interaction, as inactive lanes.
       for (int l = count; l < kLinkBatch; ++l) {
         batch.first[l] = batch.first[0];
@@ -251,12 +260,24 @@ void Simulation::compute_interaction_forces() {
         batch.contact_young[l] = batch.contact_young[0];
         batch.lane[l] = kGeneralLane;
       }
+      // Which of the kernel's loops the batch needs, from its lanes (kept as
+      // flags during the staging they made each lane wait on the last).
+      bool has_rebar = false, has_contact = false, has_cracked = false;
+      for (int l = 0; l < kLinkBatch; ++l) {
+        has_rebar |= batch.lane[l] == kElasticRebar;
+        has_contact |= batch.lane[l] == kSimpleContact;
+        has_cracked |= batch.lane[l] == kCrackedLink;
+      }
+      batch.has_rebar = has_rebar;
+      batch.has_contact = has_contact;
+      batch.has_cracked = has_cracked;
       link_batch_kernel(kernel, batch);
       for (int l = 0; l < count; ++l) {
         const Index k = batch.index[l];
         const Index i = s.first[k], j = s.second[k];
-        Vec3& force_on_first = block_force[i - begin];
-        Vec3& torque_on_first = block_torque[i - begin];
+        hold(i);
+        Vec3& force_on_first = held_force;
+        Vec3& torque_on_first = held_torque;
         const std::int32_t fast = batch.fast[l];
         // A fast lane between frozen DEs that gave exact zeros is skipped from now
         // on (the general lanes are not: links with a history, rare there).
@@ -322,6 +343,8 @@ void Simulation::compute_interaction_forces() {
         }
       }
     }
+    block_force[held - begin] = held_force;
+    block_torque[held - begin] = held_torque;
     for (std::size_t p = begin; p < end; ++p) {
       P.force[p] = block_force[p - begin];
       P.torque[p] = block_torque[p - begin];
