@@ -55,6 +55,30 @@ void share_pieces(void* data, std::size_t element_bytes, const std::vector<std::
   MPI_Type_free(&element);
 }
 
+void gather_pieces(void* data, std::size_t element_bytes, const std::vector<std::size_t>& begin) {
+  const int n = ranks();
+  if (n <= 1 || element_bytes == 0) return;
+  if (begin.size() != static_cast<std::size_t>(n) + 1) throw std::logic_error("gather_pieces: one piece per rank");
+  if (begin.back() > static_cast<std::size_t>(INT_MAX)) throw std::length_error("gather_pieces: over 2^31 elements");
+  MPI_Datatype element;
+  MPI_Type_contiguous(static_cast<int>(element_bytes), MPI_BYTE, &element);
+  MPI_Type_commit(&element);
+  const int r = rank();
+  if (r == 0) {
+    std::vector<int> counts(n), displacements(n);
+    for (int q = 0; q < n; ++q) {
+      displacements[q] = static_cast<int>(begin[q]);
+      counts[q] = static_cast<int>(begin[q + 1] - begin[q]);
+    }
+    MPI_Gatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, data, counts.data(), displacements.data(), element, 0,
+                MPI_COMM_WORLD);
+  } else {
+    MPI_Gatherv(data, static_cast<int>(begin[r + 1] - begin[r]), element, nullptr, nullptr, nullptr, element, 0,
+                MPI_COMM_WORLD);
+  }
+  MPI_Type_free(&element);
+}
+
 void exchange(const std::vector<int>& send_peer, const std::vector<std::size_t>& send_begin, const void* send,
               const std::vector<int>& recv_peer, const std::vector<std::size_t>& recv_begin, void* recv,
               std::size_t element_bytes) {
@@ -126,6 +150,7 @@ void finish(int status) { std::exit(status); }
 int rank() { return 0; }
 int ranks() { return 1; }
 void share_pieces(void*, std::size_t, const std::vector<std::size_t>&) {}
+void gather_pieces(void*, std::size_t, const std::vector<std::size_t>&) {}
 void exchange(const std::vector<int>&, const std::vector<std::size_t>&, const void*, const std::vector<int>&,
               const std::vector<std::size_t>&, void*, std::size_t) {}
 int max_over_ranks(int value) { return value; }

@@ -23,6 +23,15 @@ void share_pieces(std::vector<T>& v, const std::vector<std::size_t>& begin) {
   if (ranks() > 1) share_pieces(v.data(), sizeof(T), begin);
 }
 
+// The same into rank 0 alone: there `data` is the whole array, its own piece
+// written; on rank r it is that rank's piece alone, [begin[r], begin[r + 1]).
+void gather_pieces(void* data, std::size_t element_bytes, const std::vector<std::size_t>& begin);
+
+template <class T>
+void gather_pieces(std::vector<T>& v, const std::vector<std::size_t>& begin) {
+  if (ranks() > 1) gather_pieces(v.data(), sizeof(T), begin);
+}
+
 // Point to point: sends send[send_begin[i] .. send_begin[i + 1]) to rank
 // send_peer[i] and receives recv[recv_begin[i] .. recv_begin[i + 1]) from rank
 // recv_peer[i], in elements of `element_bytes` bytes copied bit for bit; every

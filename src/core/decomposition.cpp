@@ -1,14 +1,16 @@
-// A run on several MPI ranks (docs/parallel.md): every rank holds every DE and
-// interaction; each steps its own share of the DEs, a contiguous run of whole
-// blocks in the DEs' spatial order (a piece of the slab), and after each phase
-// the ranks share what the others read of it: the interactions and DEs at the
-// borders of the shares. A DE's sums are taken by one rank in the order one rank
-// takes them, so the results are the same bits on any number of ranks. With one
-// rank nothing here does anything.
+// A run on several MPI ranks (docs/parallel.md): every rank holds every DE;
+// each steps its own share of them, a contiguous run of whole blocks in the DEs'
+// spatial order (a piece of the slab), and holds the interactions of its DEs
+// (as `first`) and its ghosts (those of earlier ranks' DEs whose `second` it
+// steps). After each phase the ranks share what the others read of it: the
+// interactions and DEs at the borders of the shares. A DE's sums are taken by
+// one rank in the order one rank takes them, so the results are the same bits
+// on any number of ranks. With one rank nothing here does anything.
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "contact/neighbour_search.hpp"
@@ -78,6 +80,69 @@ void each_item(const std::vector<int>& peer, const std::vector<std::size_t>& beg
     for (std::size_t e = begin[i]; e < begin[i + 1]; ++e) fn(peer[i], item[e]);
 }
 
+// An interaction whole, for the rank that steps it from now on (its `first` DE
+// changed rank) or reads it in its gather (a ghost).
+struct InteractionRecord {
+  Index first, second;
+  LinkHistory history;
+  double normal_force;
+  Vec3 shear, moment;
+};
+
+InteractionRecord record_of(const InteractionStore& s, std::size_t k) {
+  return {s.first[k], s.second[k], s.history[k], s.normal_force[k], s.shear_force[k], s.moment[k]};
+}
+
+void put(InteractionStore& s, const InteractionRecord& r) {
+  s.first.push_back(r.first);
+  s.second.push_back(r.second);
+  s.history.push_back(r.history);
+  s.normal_force.push_back(r.normal_force);
+  s.shear_force.push_back(r.shear);
+  s.moment.push_back(r.moment);
+}
+
+// The persistent arrays of `next` into `s` (its adjacency is built afterwards).
+void replace_interactions(InteractionStore& s, InteractionStore& next) {
+  s.first.swap(next.first);
+  s.second.swap(next.second);
+  s.history.swap(next.history);
+  s.normal_force.swap(next.normal_force);
+  s.shear_force.swap(next.shear_force);
+  s.moment.swap(next.moment);
+}
+
+// Records between ranks: counts[q * ranks + r] go from rank q to rank r (every
+// rank holds the whole table). This rank's `out` holds those it sends, to each
+// other rank in rank order; it receives from each other rank, in rank order,
+// into the result, rank q's piece at [from[q], from[q + 1]).
+std::vector<InteractionRecord> send_records(const std::vector<InteractionRecord>& out,
+                                            const std::vector<unsigned long long>& counts, int rank, int ranks,
+                                            std::vector<std::size_t>& from) {
+  const auto count = [&](int q, int r) {
+    return static_cast<std::size_t>(counts[static_cast<std::size_t>(q) * ranks + r]);
+  };
+  std::vector<int> send_peer, recv_peer;
+  std::vector<std::size_t> send_begin(1, 0), recv_begin(1, 0);
+  from.assign(ranks + 1, 0);
+  for (int r = 0; r < ranks; ++r) {
+    from[r + 1] = from[r];
+    if (r == rank) continue;
+    if (count(rank, r) > 0) {
+      send_peer.push_back(r);
+      send_begin.push_back(send_begin.back() + count(rank, r));
+    }
+    if (count(r, rank) > 0) {
+      recv_peer.push_back(r);
+      recv_begin.push_back(recv_begin.back() + count(r, rank));
+      from[r + 1] += count(r, rank);
+    }
+  }
+  std::vector<InteractionRecord> in(recv_begin.back());
+  comm::exchange(send_peer, send_begin, out.data(), recv_peer, recv_begin, in.data(), sizeof(InteractionRecord));
+  return in;
+}
+
 }  // namespace
 
 int Simulation::rank_of(Index p) const {
@@ -90,22 +155,33 @@ void Simulation::assign_ranks() {
   if (ranks <= 1) return;
   const std::size_t n = particles.size();
   const InteractionStore& s = interactions;
+  store_gathered_ = false;  // a step: rank 0 keeps its part again, below
   // The shares, and the routes between them, are those of this build of the list.
-  if (ranks_assigned_at_ == rebuild_count && !rank_des_.empty() && rank_des_.back() == n) return;
+  if (ranks_assigned_at_ == rebuild_count && ranks_current()) {
+    if (!store_is_local_) localise_store(false);  // rank 0 after share_state
+    return;
+  }
   rank_ = comm::rank();
   // Whole blocks of kBlock DEs (the integration's sums, core/integrate.cpp; the
-  // force loop's blocks divide them), each weighed by its interactions and DEs,
-  // shared out in order so that each rank gets about the same weight. The same
-  // store on every rank gives the same shares on every rank.
+  // force loop's blocks divide them), each weighed by its interactions (as
+  // `first`, and as a `second` the gather adds) and its DEs, shared out in order
+  // so that each rank gets about the same weight. Counted from the whole store,
+  // the same on every rank, or, after a build, by each rank over its own
+  // interactions and summed: the same counts, so the same shares on every rank.
   const std::size_t units = block_count(n);
+  const std::size_t force_block = force_block_size(n);
+  std::vector<unsigned long long> work(units, 0);
+  for (std::size_t k = ghost_count_; k < s.size(); ++k) {
+    ++work[s.first[k] / kBlock];
+    if (s.first[k] < s.second[k] / force_block * force_block) ++work[s.second[k] / kBlock];
+  }
+  if (store_is_local_) comm::sum_over_ranks(work);
   std::vector<double> before(units + 1, 0.0);
   for (std::size_t u = 0; u < units; ++u) {
     const std::size_t lo = u * kBlock, hi = std::min(n, lo + kBlock);
-    const double work = static_cast<double>(s.first_offset[hi] - s.first_offset[lo]) +
-                        static_cast<double>(s.second_offset[hi] - s.second_offset[lo]);
-    before[u + 1] = before[u] + work + static_cast<double>(hi - lo);
+    before[u + 1] = before[u] + static_cast<double>(work[u]) + static_cast<double>(hi - lo);
   }
-  const std::vector<std::size_t> old_shares = ranks_current() ? rank_des_ : std::vector<std::size_t>();
+  const std::vector<std::size_t> old_shares = rank_des_;
   rank_des_.assign(ranks + 1, n);
   rank_des_[0] = 0;
   for (int r = 1; r < ranks; ++r) {
@@ -123,10 +199,147 @@ void Simulation::assign_ranks() {
   if (move_for_tests && rebuild_count % 2 == 1)
     for (int r = 1; r < ranks; ++r) rank_des_[r] = std::min(n, std::max(rank_des_[r - 1], rank_des_[r] + kBlock));
   ranks_assigned_at_ = rebuild_count;
-  if (!old_shares.empty()) migrate_interaction_state(old_shares);
+  if (!store_is_local_) {
+    localise_store(true);  // the whole store, the same on every rank: each keeps its part
+    return;
+  }
+  move_own_interactions(old_shares);
+  fetch_ghosts();
+  set_layout(true);
+}
+
+void Simulation::localise_store(bool every_rank) {
+  // The whole store is up to date on every rank: this rank keeps the
+  // interactions of its DEs as `first` and, before them in store order (their
+  // `first` DEs come earlier), those of earlier ranks' DEs whose `second` it steps.
+  InteractionStore& s = interactions;
+  const std::size_t lo = rank_begin(), hi = rank_end();
+  // In place (kept <= k: a forward copy), one array at a time, each then
+  // shrunk: the store is never held twice.
+  std::vector<std::uint8_t> kept(s.size());
+  std::size_t ghosts = 0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const std::size_t i = s.first[k], j = s.second[k];
+    const bool ghost = i < lo && j >= lo && j < hi;
+    kept[k] = ghost || (i >= lo && i < hi);
+    ghosts += ghost;
+  }
+  const auto compact = [&](auto& v) {
+    std::size_t out = 0;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (kept[k]) v[out++] = v[k];
+    v.resize(out);
+    v.shrink_to_fit();
+  };
+  compact(s.first);
+  compact(s.second);
+  compact(s.history);
+  compact(s.shear_force);
+  compact(s.moment);
+  compact(s.normal_force);
+  ghost_count_ = ghosts;
+  store_is_local_ = true;
+  set_layout(every_rank);
+}
+
+void Simulation::keep_own_interactions() {
+  // This rank's own interactions, [first_offset[begin], first_offset[end)) in
+  // either layout, alone at the front; the rest goes (its owners keep it).
+  InteractionStore& s = interactions;
+  const std::size_t lo = s.first_offset[rank_begin()], hi = s.first_offset[rank_end()];
+  const auto keep = [&](auto& v) {
+    v.erase(v.begin() + static_cast<std::ptrdiff_t>(hi), v.end());
+    v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo));
+    if (v.capacity() > 2 * v.size()) v.shrink_to_fit();  // after a copy of the whole store
+  };
+  keep(s.first);
+  keep(s.second);
+  keep(s.history);
+  keep(s.shear_force);
+  keep(s.moment);
+  keep(s.normal_force);
+  ghost_count_ = 0;
+  store_is_local_ = true;
+}
+
+void Simulation::move_own_interactions(const std::vector<std::size_t>& old_shares) {
+  if (old_shares == rank_des_) return;  // no DE changed rank (the same on every rank)
+  // This rank's own interactions are sorted by `first`: those of rank r's new
+  // share are [cut[r], cut[r + 1]). Each goes whole (history, forces, moment)
+  // to the rank that steps its `first` DE now; each rank's new own interactions
+  // are the pieces it receives and keeps, in rank order (the old shares are in
+  // DE order), which is store order.
+  const int ranks = static_cast<int>(rank_des_.size()) - 1;
+  InteractionStore& s = interactions;
+  std::vector<std::size_t> cut(ranks + 1);
+  for (int r = 0; r <= ranks; ++r)
+    cut[r] = static_cast<std::size_t>(std::lower_bound(s.first.begin(), s.first.end(), rank_des_[r]) - s.first.begin());
+  std::vector<unsigned long long> counts(static_cast<std::size_t>(ranks) * ranks, 0);
+  std::vector<InteractionRecord> out;
+  for (int r = 0; r < ranks; ++r) {
+    counts[static_cast<std::size_t>(rank_) * ranks + r] = cut[r + 1] - cut[r];
+    if (r != rank_)
+      for (std::size_t k = cut[r]; k < cut[r + 1]; ++k) out.push_back(record_of(s, k));
+  }
+  comm::sum_over_ranks(counts);
+  std::vector<std::size_t> from;
+  const std::vector<InteractionRecord> in = send_records(out, counts, rank_, ranks, from);
+  InteractionStore next;
+  next.reserve(in.size() + cut[rank_ + 1] - cut[rank_]);
+  for (int q = 0; q < ranks; ++q) {
+    if (q == rank_)
+      for (std::size_t k = cut[rank_]; k < cut[rank_ + 1]; ++k) put(next, record_of(s, k));
+    else
+      for (std::size_t e = from[q]; e < from[q + 1]; ++e) put(next, in[e]);
+  }
+  replace_interactions(s, next);
+}
+
+void Simulation::fetch_ghosts() {
+  // Each rank sends each later rank, in store order, its own interactions whose
+  // `second` that rank steps; each rank puts those it receives, from the earlier
+  // ranks in rank order (store order), before its own.
+  const int ranks = static_cast<int>(rank_des_.size()) - 1;
+  InteractionStore& s = interactions;
+  std::vector<std::vector<Index>> to(ranks);
+  for (std::size_t k = 0; k < s.size(); ++k)
+    if (const int r = rank_of(s.second[k]); r != rank_) to[r].push_back(static_cast<Index>(k));
+  std::vector<unsigned long long> counts(static_cast<std::size_t>(ranks) * ranks, 0);
+  std::vector<InteractionRecord> out;
+  for (int r = 0; r < ranks; ++r) {
+    counts[static_cast<std::size_t>(rank_) * ranks + r] = to[r].size();
+    for (const Index k : to[r]) out.push_back(record_of(s, k));
+  }
+  comm::sum_over_ranks(counts);
+  std::vector<std::size_t> from;
+  const std::vector<InteractionRecord> in = send_records(out, counts, rank_, ranks, from);
+  const auto before = [&](auto& v, auto&& field) {
+    std::remove_reference_t<decltype(v)> ghosts;
+    ghosts.reserve(in.size());
+    for (const InteractionRecord& r : in) ghosts.push_back(field(r));
+    v.insert(v.begin(), ghosts.begin(), ghosts.end());
+  };
+  before(s.first, [](const InteractionRecord& r) { return r.first; });
+  before(s.second, [](const InteractionRecord& r) { return r.second; });
+  before(s.history, [](const InteractionRecord& r) { return r.history; });
+  before(s.normal_force, [](const InteractionRecord& r) { return r.normal_force; });
+  before(s.shear_force, [](const InteractionRecord& r) { return r.shear; });
+  before(s.moment, [](const InteractionRecord& r) { return r.moment; });
+  ghost_count_ = in.size();
+}
+
+void Simulation::set_layout(bool every_rank) {
+  const std::size_t n = particles.size();
+  interactions.build_adjacency(n, force_block_size(n));
+  apart_wake_.assign(interactions.size(), 0);  // (all awake: the same results)
+  set_routes(every_rank);
+}
+
+void Simulation::set_routes(bool every_rank) {
+  const InteractionStore& s = interactions;
   // The border: the interactions between this rank's DEs and another's. Since
   // first < second, the rank that steps one (it steps `first`) comes before
-  // the rank whose gather reads it (it steps `second`).
+  // the rank whose gather reads it (it steps `second`, and holds it as a ghost).
   std::vector<std::pair<int, Index>> to, from;
   for (std::size_t k = s.first_offset[rank_des_[rank_]]; k < s.first_offset[rank_des_[rank_ + 1]]; ++k)
     if (const int r = rank_of(s.second[k]); r != rank_) to.emplace_back(r, static_cast<Index>(k));
@@ -152,7 +365,9 @@ void Simulation::assign_ranks() {
   });
   BorderRoute& route = border_des_;
   set_route(route, to, from);
-  // What a step sends, over all ranks (summary.json).
+  // What a step sends, over all ranks (summary.json): counted when every rank
+  // sets its routes (rank 0 alone sets them again after share_state, the same).
+  if (!every_rank) return;
   std::vector<unsigned long long> sent = {links.send_item.size(), route.send_item.size(),
                                           links.send_peer.size() + route.send_peer.size()};
   comm::sum_over_ranks(sent);
@@ -177,52 +392,8 @@ void Simulation::find_candidate_pairs() {
     return;
   }
   // Each rank searches the pairs whose `first` is in its share (every position
-  // is shared before a build), and every rank receives every rank's: the whole
-  // list, in the order one rank finds it.
-  const int ranks = static_cast<int>(rank_des_.size()) - 1;
+  // is shared before a build), which it merges with its own interactions.
   find_pairs(particles.position, particles.radius, 1.0, skin_, pair_buffer_, rank_des_[rank_], rank_des_[rank_ + 1]);
-  std::vector<unsigned long long> counts(ranks, 0);
-  counts[rank_] = pair_buffer_.size();
-  comm::sum_over_ranks(counts);
-  std::vector<std::size_t> begin(ranks + 1, 0);
-  for (int r = 0; r < ranks; ++r) begin[r + 1] = begin[r] + counts[r];
-  const std::size_t own = pair_buffer_.size();
-  pair_buffer_.resize(begin[ranks]);
-  std::copy_backward(pair_buffer_.begin(), pair_buffer_.begin() + own, pair_buffer_.begin() + begin[rank_] + own);
-  comm::share_pieces(pair_buffer_, begin);
-}
-
-std::vector<std::size_t> Simulation::interaction_pieces() const {
-  std::vector<std::size_t> begin(rank_des_.size());
-  for (std::size_t r = 0; r < begin.size(); ++r) begin[r] = interactions.first_offset[rank_des_[r]];
-  return begin;
-}
-
-void Simulation::share_interaction_bytes(std::vector<std::uint8_t>& bytes) const {
-  comm::share_pieces(bytes, interaction_pieces());
-}
-
-void Simulation::migrate_interaction_state(const std::vector<std::size_t>& old_shares) {
-  if (state_shared_ || old_shares == rank_des_) return;  // every rank's copy is up to date, or nothing moved
-  // Rank q held the DEs [old_shares[q], old_shares[q + 1]) up to date; rank r
-  // steps [rank_des_[r], rank_des_[r + 1]) from now on: q sends r the state of
-  // the interactions of the DEs in both (their `first`).
-  const InteractionStore& st = interactions;
-  const int ranks = static_cast<int>(rank_des_.size()) - 1;
-  std::vector<std::pair<int, Index>> to, from;
-  const auto overlap = [&](int q, int r, std::vector<std::pair<int, Index>>& out, int peer) {
-    const std::size_t lo = std::max(old_shares[q], rank_des_[r]), hi = std::min(old_shares[q + 1], rank_des_[r + 1]);
-    if (lo < hi)
-      for (std::size_t k = st.first_offset[lo]; k < st.first_offset[hi]; ++k) out.emplace_back(peer, static_cast<Index>(k));
-  };
-  for (int r = 0; r < ranks; ++r)
-    if (r != rank_) {
-      overlap(rank_, r, to, r);
-      overlap(r, rank_, from, r);
-    }
-  BorderRoute route;
-  set_route(route, to, from);
-  send_interaction_state(route);
 }
 
 void Simulation::send_interaction_state(const BorderRoute& route) {
@@ -243,7 +414,7 @@ void Simulation::share_interaction_state() {
   // gather of the others' DEs needs those at the border, copied here. The rest
   // is copied only when the whole store is read (share_state).
   send_interaction_state(border_interactions_);
-  state_shared_ = forces_shared_ = false;  // the gather is still to come
+  forces_shared_ = false;  // the gather is still to come
 }
 
 void Simulation::share_body_contacts() {
@@ -304,14 +475,40 @@ void Simulation::share_des() {
 void Simulation::share_state() {
   if (rank_des_.empty()) return;
   share_des();
-  if (state_shared_) return;
-  state_shared_ = true;
+  // (The same answer on every rank: the whole store on every rank before the
+  // first step, or at rank 0 since this step's first call.)
+  if (!store_is_local_ || store_gathered_) return;
+  // Every rank's own interactions, in rank order, into rank 0, which writes the
+  // files: the whole store, in store order. The others keep their part (what
+  // they write goes to their private folder, docs/parallel.md).
+  const int ranks = static_cast<int>(rank_des_.size()) - 1;
   InteractionStore& s = interactions;
-  const std::vector<std::size_t> begin = interaction_pieces();
-  comm::share_pieces(s.history, begin);
-  comm::share_pieces(s.shear_force, begin);
-  comm::share_pieces(s.moment, begin);
-  comm::share_pieces(s.normal_force, begin);
+  std::vector<unsigned long long> counts(ranks, 0);
+  counts[rank_] = s.size() - ghost_count_;
+  comm::sum_over_ranks(counts);
+  std::vector<std::size_t> begin(ranks + 1, 0);
+  for (int r = 0; r < ranks; ++r) begin[r + 1] = begin[r] + counts[r];
+  const bool writer = rank_ == 0;
+  const auto whole = [&](auto& v) {
+    if (!writer) {
+      comm::gather_pieces(v.data() + ghost_count_, sizeof(v[0]), begin);
+      return;
+    }
+    v.resize(begin[ranks]);  // (rank 0 has no ghosts: its piece is in place)
+    comm::gather_pieces(v, begin);
+  };
+  whole(s.first);
+  whole(s.second);
+  whole(s.history);
+  whole(s.shear_force);
+  whole(s.moment);
+  whole(s.normal_force);
+  store_gathered_ = true;
+  if (!writer) return;
+  store_is_local_ = false;  // until the next step keeps rank 0's part (assign_ranks)
+  const std::size_t n = particles.size();
+  s.build_adjacency(n, force_block_size(n));
+  apart_wake_.assign(s.size(), 0);
 }
 
 }  // namespace demcrete

@@ -38,10 +38,16 @@ bool Simulation::needs_rebuild() const {
 
 void Simulation::rebuild_neighbours() {
   ScopedPhase timer(timers, Phase::Neighbour);
-  // On several ranks: every DE's position, for the search (core/decomposition.cpp).
+  // On several ranks: every DE's position, for the search, and each rank's own
+  // interactions alone, which it merges with the pairs it finds
+  // (core/decomposition.cpp; assign_ranks then shares them out anew).
   const bool by_share = ranks_current();
-  if (by_share) share_all_kinematics();
-  else share_state();
+  if (by_share) {
+    share_all_kinematics();
+    keep_own_interactions();
+  } else if (store_is_local_) {  // (the DEs added or removed between two steps on several ranks)
+    throw std::logic_error("rebuild_neighbours: the DEs changed while the ranks held their own interactions");
+  }
   ++rebuild_count;
   // DEs moved from outside the step: no interaction is known to be at rest.
   const bool moved_from_outside = rebuild_requested_;
@@ -67,17 +73,6 @@ void Simulation::rebuild_neighbours() {
     const LinkHistory& h = s.history[k];
     return h.kind != InteractionKind::Contact || (h.flags & (kWasCohesive | kWasSteel)) || h.max_closure > 0.0;
   };
-  // On several ranks each reads the histories of its share and every rank
-  // receives the answers: the rest of the store is kept, whoever holds it up to
-  // date, and copied to the DEs' new ranks when the shares move (assign_ranks).
-  std::vector<std::uint8_t> outlives_by_share;
-  if (by_share) {
-    outlives_by_share.assign(s.size(), 0);
-    for (std::size_t k = s.first_offset[rank_begin()]; k < s.first_offset[rank_end()]; ++k)
-      outlives_by_share[k] = outlives(k);
-    share_interaction_bytes(outlives_by_share);
-  }
-  auto persistent = [&](std::size_t k) { return by_share ? outlives_by_share[k] != 0 : outlives(k); };
   std::size_t kept = 0, added = 0;
   auto keep = [&](std::size_t k) {  // kept <= k: a forward copy is safe
     s.first[kept] = s.first[k];
@@ -94,7 +89,7 @@ void Simulation::rebuild_neighbours() {
     const std::size_t n_old = s.size(), n_pairs = pair_buffer_.size();
     while (a < n_old || c < n_pairs) {
       if (c == n_pairs || (a < n_old && key_store(a) < key_pair(c))) {
-        if (persistent(a)) keep(a);
+        if (outlives(a)) keep(a);
         ++a;
       } else if (a == n_old || key_pair(c) < key_store(a)) {
         pair_buffer_[added++] = pair_buffer_[c];  // added <= c
@@ -134,7 +129,8 @@ void Simulation::rebuild_neighbours() {
   merge_array(s.shear_force, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.moment, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.normal_force, [](std::size_t) { return 0.0; });
-  interactions.build_adjacency(particles.size(), force_block_size(particles.size()));
+  // (On several ranks assign_ranks sets the layout, once the ghosts are in.)
+  if (!by_share) interactions.build_adjacency(particles.size(), force_block_size(particles.size()));
   apart_wake_.assign(total, 0);  // the displacements restart from 0
 
   rebuild_body_contacts();

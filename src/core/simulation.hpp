@@ -78,12 +78,15 @@ class Simulation {
   double kinetic_energy() const { return kinetic_; }
   double elastic_energy() const { return elastic_; }
   EnergySnapshot energy_snapshot() const;
-  // On several MPI ranks (docs/parallel.md) each rank's copy of the interactions
-  // holds, after a step, only its own DEs' and those at its border up to date;
-  // this copies every rank's to every rank, so that the whole store can be read
-  // (sections, VTK, checkpoints, the end's outputs). Every rank must call it at
-  // the same point of the run (the run loop does before each snapshot and
-  // checkpoint). Nothing to do on one rank.
+  // On several MPI ranks (docs/parallel.md) each rank holds, during the steps,
+  // only the interactions of its own DEs (as `first`) and those at its border,
+  // and its DEs up to date; this copies every rank's DEs to every rank and every
+  // rank's interactions to rank 0, so that rank 0 can read the whole state
+  // (sections, VTK, checkpoints, the end's outputs) until the next step, which
+  // keeps its part again (the other ranks read their own part: what they write
+  // goes to their private folder). Every rank must call it at the same point of
+  // the run (the run loop does before each snapshot and checkpoint). Nothing to
+  // do on one rank.
   void share_state();
   // The same for the DEs alone (positions, velocities, spins, forces and torques):
   // between samples a rank's copy of another rank's DE is up to date only if it
@@ -156,14 +159,30 @@ class Simulation {
   // Several ranks whose shares are of the current DEs: a build searches and reads
   // by share.
   bool ranks_current() const { return !rank_des_.empty() && rank_des_.back() == particles.size(); }
-  // Where each rank's interactions begin in the store (its DEs `first`; ranks + 1 entries).
-  std::vector<std::size_t> interaction_pieces() const;
-  // A byte per interaction, each rank's written for the interactions of its
-  // share (its DEs `first`): afterwards every rank holds every rank's.
-  void share_interaction_bytes(std::vector<std::uint8_t>& bytes) const;
-  // After the shares moved: the state of the interactions of each DE that
-  // changed rank, from its old rank to its new one.
-  void migrate_interaction_state(const std::vector<std::size_t>& old_shares);
+  // The store of a rank on several ranks (core/decomposition.cpp): while
+  // store_is_local_, it holds the interactions of which this rank's DEs are
+  // `first` (its own), after the ghost_count_ interactions of earlier ranks'
+  // DEs whose `second` it steps (its ghosts), in store order; otherwise the
+  // whole store (on every rank before the first step and after a restart, on
+  // rank 0 after share_state).
+  bool store_is_local_ = false;
+  std::size_t ghost_count_ = 0;
+  // share_state has copied the whole store into rank 0 since the last step (on every rank).
+  bool store_gathered_ = false;
+  // The whole store, up to date: keeps this rank's own interactions and ghosts
+  // (on every rank, or on rank 0 alone after share_state: every_rank false).
+  void localise_store(bool every_rank);
+  // A build: drops all but this rank's own interactions, which it then merges.
+  void keep_own_interactions();
+  // After a build, the shares set anew: each rank's own interactions (with their
+  // whole history) to the rank that steps their `first` DE now, then the ghosts
+  // from their owners.
+  void move_own_interactions(const std::vector<std::size_t>& old_shares);
+  void fetch_ghosts();
+  // The adjacency, the sleep cache and the border routes of a new store layout;
+  // what the routes send is counted over the ranks when every rank sets them.
+  void set_layout(bool every_rank);
+  void set_routes(bool every_rank);
   void share_interaction_state();
   // After the wall and body contacts: each rank's (those of its DEs) to every rank.
   void share_body_contacts();
@@ -213,9 +232,9 @@ class Simulation {
   void send_interaction_state(const BorderRoute& route);
   // Records and messages of one step's two exchanges, over all ranks.
   std::size_t border_interaction_records_ = 0, border_de_records_ = 0, border_messages_ = 0;
-  // Every rank's interactions, DE forces and torques, and DE positions,
-  // velocities and spins copied here since the last step.
-  bool state_shared_ = true, forces_shared_ = true, kinematics_shared_ = true;
+  // Every rank's DE forces and torques, and DE positions, velocities and spins
+  // copied here since the last step.
+  bool forces_shared_ = true, kinematics_shared_ = true;
   void share_all_kinematics();
   std::int64_t ranks_assigned_at_ = -1;  // rebuild_count at the assignment
   // DE p is frozen: fully fixed with no velocity and no spin (it does not move).
