@@ -6,8 +6,8 @@ split into its parts and the parallel efficiency, for the exchange as it is and
 for the decomposition the next steps give (docs/parallel.md, What this is not yet).
 
 usage: bench/mpi_model.py [DES=2e6] [SNAPSHOT_EVERY=0]  (a VTK snapshot or a
-checkpoint every SNAPSHOT_EVERY steps, 0: none; each copies the whole model to
-every rank; a series row copies nothing)
+checkpoint every SNAPSHOT_EVERY steps, 0: none; each copies every DE to every
+rank and every interaction to rank 0; a series row copies nothing)
 """
 import sys
 
@@ -32,30 +32,27 @@ def messages(p):
 
 # Measured: the build of the neighbour list is 3.9 % of the reference impact's
 # step (bench/README.md); 3.65 % is the search for candidate pairs (perf, its
-# first 2 ms on 1 thread), which each rank does for its share; the merge into
-# the store and the wall and missile contact lists (the other 0.25 %) every rank
-# does for every DE. At a
-# build every rank receives every DE's kinematics (72 B each), every rank's
-# candidate pairs (8 B each, about the 8.5 interactions a DE) and a byte per
-# interaction (whether it outlives the build).
+# first 2 ms on 1 thread) and 0.25 % the merge into the store and the wall and
+# missile contact lists, both of which each rank does for its share. At a build
+# every rank receives every DE's kinematics (72 B each), for its search.
 SEARCH_FRACTION, MERGE_FRACTION = 0.0365, 0.0025
-WHOLE_B = 72 + 8 * 8.5 + 8.5
-# A VTK snapshot or a checkpoint copies every DE (120 B) and interaction (84 B,
-# 8.5 a DE) to every rank.
+WHOLE_B = 72
+# A VTK snapshot or a checkpoint copies every DE (120 B) to every rank and every
+# interaction (84 B, 8.5 a DE) to rank 0, which writes it: rank 0 receives it all.
 SNAPSHOT_B = 120 + 84 * 8.5
 
 
 def step_parts(des, p, now):
     """Seconds of a step on each of P ranks: the divided computing, the list's
     build, the border exchange, and the copies of every DE at a build and at a
-    snapshot (a step's share of them). now: every rank merges the whole list, after every rank has
-    received every DE and every rank's pairs; then: each rank builds and merges
-    it for its share and a ghost layer, snapshots are written in pieces, and
-    nothing is copied whole."""
+    snapshot (a step's share of them). now: every rank receives every DE's
+    kinematics before a build, and every DE and (rank 0) every interaction at a
+    snapshot; then: a ghost layer at a build, snapshots written in pieces, and
+    nothing copied whole."""
     m = des / p
     compute = des / NODE_RATE
     divided = compute * (1 - SEARCH_FRACTION - MERGE_FRACTION) / p
-    build = compute * (SEARCH_FRACTION / p + MERGE_FRACTION / (1 if now else p))
+    build = compute * (SEARCH_FRACTION + MERGE_FRACTION) / p
     border = 0.0 if p == 1 else BORDER_B * m ** (2 / 3) / BANDWIDTH + messages(p) * LATENCY
     copied = WHOLE_B / STEPS_PER_BUILD + (SNAPSHOT_B / SNAPSHOT_EVERY if SNAPSHOT_EVERY else 0.0)
     whole = copied * des * (p - 1) / p / BANDWIDTH if now else 0.0

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# What each MPI rank holds in memory: the bonded block on 1, 2 and 3 ranks of 1
+# thread, each rank's resident memory (VmRSS) sampled every half second: its peak
+# (the set-up, when every rank builds the whole model) and its median over the
+# second half of the run (the steps, when each rank holds its own interactions
+# and ghosts; docs/parallel.md).
+# usage: bench/mpi_memory.sh [N=320000] [STEPS=300] [RANKS="1 2 3"]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+n=${1:-320000}
+steps=${2:-300}
+rank_counts=${3:-"1 2 3"}
+demcrete=${DEMCRETE:-$root/build/app/demcrete}
+make_block=${MAKE_BLOCK:-$root/../shared/bench/make_block.py}
+python=${PYTHON:-/usr/bin/python3}
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+export OMP_WAIT_POLICY=PASSIVE
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+source "$root/bench/block_scenario.sh"
+echo "date: $(date -I)  machine: $(nproc) cores  DEs: $n  steps: $steps  binary: $demcrete"
+write_block_scenario "$python" "$make_block" "$n" "$work" "$steps" "$steps"
+for ranks in $rank_counts; do
+  : > "$work/samples"
+  mpirun -np "$ranks" "$demcrete" run "$work/block.toml" --out "$work/out-$ranks" --threads 1 --quiet > /dev/null &
+  launcher=$!
+  while kill -0 "$launcher" 2> /dev/null; do
+    for p in $(pgrep -P "$launcher" || true); do
+      rss=$(awk '/^VmRSS/ {print $2}' "/proc/$p/status" 2> /dev/null || true)
+      rank=$(tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | sed -n 's/^OMPI_COMM_WORLD_RANK=//p' || true)
+      [ -n "$rss" ] && [ -n "$rank" ] && echo "$rank $rss" >> "$work/samples"
+    done
+    sleep 0.5
+  done
+  wait "$launcher"
+  "$python" - "$work/samples" "$ranks" "$n" <<'PY'
+import collections, statistics, sys
+samples = collections.defaultdict(list)
+for line in open(sys.argv[1]):
+    rank, kb = line.split()
+    samples[int(rank)].append(int(kb) / 1024)
+ranks, n = int(sys.argv[2]), int(sys.argv[3])
+for r in sorted(samples):
+    v = samples[r]
+    steps = v[len(v) // 2:]
+    print(f"{ranks} ranks, rank {r}: peak {max(v):.0f} MiB, during the steps {statistics.median(steps):.0f} MiB "
+          f"({statistics.median(steps) * 2**20 / n:.0f} B a DE; {len(v)} samples)")
+PY
+done
