@@ -102,16 +102,6 @@ void put(InteractionStore& s, const InteractionRecord& r) {
   s.moment.push_back(r.moment);
 }
 
-// The persistent arrays of `next` into `s` (its adjacency is built afterwards).
-void replace_interactions(InteractionStore& s, InteractionStore& next) {
-  s.first.swap(next.first);
-  s.second.swap(next.second);
-  s.history.swap(next.history);
-  s.normal_force.swap(next.normal_force);
-  s.shear_force.swap(next.shear_force);
-  s.moment.swap(next.moment);
-}
-
 // Records between ranks: counts[q * ranks + r] go from rank q to rank r (every
 // rank holds the whole table). This rank's `out` holds those it sends, to each
 // other rank in rank order; it receives from each other rank, in rank order,
@@ -231,12 +221,7 @@ void Simulation::localise_store(bool every_rank) {
     v.resize(out);
     v.shrink_to_fit();
   };
-  compact(s.first);
-  compact(s.second);
-  compact(s.history);
-  compact(s.shear_force);
-  compact(s.moment);
-  compact(s.normal_force);
+  s.for_each_array(compact);
   ghost_count_ = ghosts;
   store_is_local_ = true;
   set_layout(every_rank);
@@ -252,12 +237,7 @@ void Simulation::keep_own_interactions() {
     v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(lo));
     if (v.capacity() > 2 * v.size()) v.shrink_to_fit();  // after a copy of the whole store
   };
-  keep(s.first);
-  keep(s.second);
-  keep(s.history);
-  keep(s.shear_force);
-  keep(s.moment);
-  keep(s.normal_force);
+  s.for_each_array(keep);
   ghost_count_ = 0;
   store_is_local_ = true;
 }
@@ -292,7 +272,7 @@ void Simulation::move_own_interactions(const std::vector<std::size_t>& old_share
     else
       for (std::size_t e = from[q]; e < from[q + 1]; ++e) put(next, in[e]);
   }
-  replace_interactions(s, next);
+  std::swap(s, next);  // (its adjacency is built once the ghosts are in: set_layout)
 }
 
 void Simulation::fetch_ghosts() {
@@ -497,12 +477,7 @@ void Simulation::share_state() {
     v.resize(begin[ranks]);  // (rank 0 has no ghosts: its piece is in place)
     comm::gather_pieces(v, begin);
   };
-  whole(s.first);
-  whole(s.second);
-  whole(s.history);
-  whole(s.shear_force);
-  whole(s.moment);
-  whole(s.normal_force);
+  s.for_each_array(whole);
   store_gathered_ = true;
   if (!writer) return;
   store_is_local_ = false;  // until the next step keeps rank 0's part (assign_ranks)

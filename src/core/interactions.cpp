@@ -5,21 +5,11 @@
 namespace demcrete {
 
 void InteractionStore::clear() {
-  first.clear();
-  second.clear();
-  history.clear();
-  shear_force.clear();
-  moment.clear();
-  normal_force.clear();
+  for_each_array([](auto& v) { v.clear(); });
 }
 
 void InteractionStore::reserve(std::size_t n) {
-  first.reserve(n);
-  second.reserve(n);
-  history.reserve(n);
-  shear_force.reserve(n);
-  moment.reserve(n);
-  normal_force.reserve(n);
+  for_each_array([n](auto& v) { v.reserve(n); });
 }
 
 void InteractionStore::push(Index a, Index b, InteractionKind k, const LinkHistory& h) {

@@ -33,6 +33,18 @@ struct InteractionStore {
   std::vector<Index> second_offset;
   std::vector<Index> second_list;
 
+  // fn(array) for each persistent array (first, second, history, shear_force,
+  // moment, normal_force): what a change of layout does to every one alike.
+  template <class Fn>
+  void for_each_array(Fn&& fn) {
+    fn(first);
+    fn(second);
+    fn(history);
+    fn(shear_force);
+    fn(moment);
+    fn(normal_force);
+  }
+
   std::size_t size() const { return first.size(); }
   void clear();
   void reserve(std::size_t n);

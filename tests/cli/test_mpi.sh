@@ -79,10 +79,14 @@ long_args=("$WORK/block.toml" --set simulation.steps=3000 --set simulation.check
 mpirun -np 2 "$DEMCRETE" run "${long_args[@]}" --out "$WORK/stopped" --threads 1 --quiet --set simulation.vtk_every=-1 \
   < /dev/null &
 pid=$!
+# (One listing a poll: the ranks may start between two.)
 rank_pid=""
 for _ in $(seq 3000); do
-  rank_pid=$(pgrep -P "$pid" | tail -1 || true)
-  [ "$(pgrep -P "$pid" | wc -l)" -ge 2 ] && break
+  ranks=$(pgrep -P "$pid" || true)
+  if [ "$(grep -c . <<< "$ranks")" -ge 2 ]; then
+    rank_pid=$(tail -1 <<< "$ranks")
+    break
+  fi
   sleep 0.01
 done
 [ -n "$rank_pid" ] || fail "no rank process found under mpirun"
