@@ -7,6 +7,7 @@
 
 #include <climits>
 #include <stdexcept>
+#include <string>
 #endif
 
 namespace demcrete::comm {
@@ -36,47 +37,52 @@ int ranks() {
   return n;
 }
 
+namespace {
+
+// One piece per rank, [begin[r], begin[r + 1]), counted in elements of a
+// contiguous type of element_bytes bytes (2^31 elements at most); the type is
+// freed with the layout.
+struct Pieces {
+  MPI_Datatype element;
+  std::vector<int> counts, displacements;
+  Pieces(std::size_t element_bytes, const std::vector<std::size_t>& begin, const char* what, int n)
+      : counts(n), displacements(n) {
+    if (begin.size() != static_cast<std::size_t>(n) + 1)
+      throw std::logic_error(std::string(what) + ": one piece per rank");
+    if (begin.back() > static_cast<std::size_t>(INT_MAX))
+      throw std::length_error(std::string(what) + ": over 2^31 elements");
+    MPI_Type_contiguous(static_cast<int>(element_bytes), MPI_BYTE, &element);
+    MPI_Type_commit(&element);
+    for (int r = 0; r < n; ++r) {
+      displacements[r] = static_cast<int>(begin[r]);
+      counts[r] = static_cast<int>(begin[r + 1] - begin[r]);
+    }
+  }
+  ~Pieces() { MPI_Type_free(&element); }
+  Pieces(const Pieces&) = delete;
+  Pieces& operator=(const Pieces&) = delete;
+};
+
+}  // namespace
+
 void share_pieces(void* data, std::size_t element_bytes, const std::vector<std::size_t>& begin) {
   const int n = ranks();
   if (n <= 1 || element_bytes == 0) return;
-  if (begin.size() != static_cast<std::size_t>(n) + 1) throw std::logic_error("share_pieces: one piece per rank");
-  // Counts in elements of a contiguous type of element_bytes bytes: 2^31 elements a piece at most.
-  if (begin.back() > static_cast<std::size_t>(INT_MAX)) throw std::length_error("share_pieces: over 2^31 elements");
-  MPI_Datatype element;
-  MPI_Type_contiguous(static_cast<int>(element_bytes), MPI_BYTE, &element);
-  MPI_Type_commit(&element);
-  std::vector<int> counts(n), displacements(n);
-  for (int r = 0; r < n; ++r) {
-    displacements[r] = static_cast<int>(begin[r]);
-    counts[r] = static_cast<int>(begin[r + 1] - begin[r]);
-  }
-  MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, data, counts.data(), displacements.data(), element,
+  Pieces p(element_bytes, begin, "share_pieces", n);
+  MPI_Allgatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, data, p.counts.data(), p.displacements.data(), p.element,
                  MPI_COMM_WORLD);
-  MPI_Type_free(&element);
 }
 
 void gather_pieces(void* data, std::size_t element_bytes, const std::vector<std::size_t>& begin) {
   const int n = ranks();
   if (n <= 1 || element_bytes == 0) return;
-  if (begin.size() != static_cast<std::size_t>(n) + 1) throw std::logic_error("gather_pieces: one piece per rank");
-  if (begin.back() > static_cast<std::size_t>(INT_MAX)) throw std::length_error("gather_pieces: over 2^31 elements");
-  MPI_Datatype element;
-  MPI_Type_contiguous(static_cast<int>(element_bytes), MPI_BYTE, &element);
-  MPI_Type_commit(&element);
+  Pieces p(element_bytes, begin, "gather_pieces", n);
   const int r = rank();
-  if (r == 0) {
-    std::vector<int> counts(n), displacements(n);
-    for (int q = 0; q < n; ++q) {
-      displacements[q] = static_cast<int>(begin[q]);
-      counts[q] = static_cast<int>(begin[q + 1] - begin[q]);
-    }
-    MPI_Gatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, data, counts.data(), displacements.data(), element, 0,
+  if (r == 0)
+    MPI_Gatherv(MPI_IN_PLACE, 0, MPI_DATATYPE_NULL, data, p.counts.data(), p.displacements.data(), p.element, 0,
                 MPI_COMM_WORLD);
-  } else {
-    MPI_Gatherv(data, static_cast<int>(begin[r + 1] - begin[r]), element, nullptr, nullptr, nullptr, element, 0,
-                MPI_COMM_WORLD);
-  }
-  MPI_Type_free(&element);
+  else
+    MPI_Gatherv(data, p.counts[r], p.element, nullptr, nullptr, nullptr, p.element, 0, MPI_COMM_WORLD);
 }
 
 void exchange(const std::vector<int>& send_peer, const std::vector<std::size_t>& send_begin, const void* send,

@@ -102,13 +102,16 @@ void put(InteractionStore& s, const InteractionRecord& r) {
   s.moment.push_back(r.moment);
 }
 
-// Records between ranks: counts[q * ranks + r] go from rank q to rank r (every
-// rank holds the whole table). This rank's `out` holds those it sends, to each
-// other rank in rank order; it receives from each other rank, in rank order,
-// into the result, rank q's piece at [from[q], from[q + 1]).
+// Records between ranks: this rank's `out` holds those it sends, to each other
+// rank in rank order, sent[r] to rank r. It receives from each other rank, in
+// rank order, into the result, rank q's piece at [from[q], from[q + 1]). (Every
+// rank learns the whole table of counts first: one reduction.)
 std::vector<InteractionRecord> send_records(const std::vector<InteractionRecord>& out,
-                                            const std::vector<unsigned long long>& counts, int rank, int ranks,
+                                            const std::vector<std::size_t>& sent, int rank, int ranks,
                                             std::vector<std::size_t>& from) {
+  std::vector<unsigned long long> counts(static_cast<std::size_t>(ranks) * ranks, 0);  // [q * ranks + r]: q to r
+  for (int r = 0; r < ranks; ++r) counts[static_cast<std::size_t>(rank) * ranks + r] = r == rank ? 0 : sent[r];
+  comm::sum_over_ranks(counts);
   const auto count = [&](int q, int r) {
     return static_cast<std::size_t>(counts[static_cast<std::size_t>(q) * ranks + r]);
   };
@@ -254,16 +257,15 @@ void Simulation::move_own_interactions(const std::vector<std::size_t>& old_share
   std::vector<std::size_t> cut(ranks + 1);
   for (int r = 0; r <= ranks; ++r)
     cut[r] = static_cast<std::size_t>(std::lower_bound(s.first.begin(), s.first.end(), rank_des_[r]) - s.first.begin());
-  std::vector<unsigned long long> counts(static_cast<std::size_t>(ranks) * ranks, 0);
+  std::vector<std::size_t> sent(ranks);
   std::vector<InteractionRecord> out;
   for (int r = 0; r < ranks; ++r) {
-    counts[static_cast<std::size_t>(rank_) * ranks + r] = cut[r + 1] - cut[r];
+    sent[r] = cut[r + 1] - cut[r];
     if (r != rank_)
       for (std::size_t k = cut[r]; k < cut[r + 1]; ++k) out.push_back(record_of(s, k));
   }
-  comm::sum_over_ranks(counts);
   std::vector<std::size_t> from;
-  const std::vector<InteractionRecord> in = send_records(out, counts, rank_, ranks, from);
+  const std::vector<InteractionRecord> in = send_records(out, sent, rank_, ranks, from);
   InteractionStore next;
   next.reserve(in.size() + cut[rank_ + 1] - cut[rank_]);
   for (int q = 0; q < ranks; ++q) {
@@ -284,15 +286,14 @@ void Simulation::fetch_ghosts() {
   std::vector<std::vector<Index>> to(ranks);
   for (std::size_t k = 0; k < s.size(); ++k)
     if (const int r = rank_of(s.second[k]); r != rank_) to[r].push_back(static_cast<Index>(k));
-  std::vector<unsigned long long> counts(static_cast<std::size_t>(ranks) * ranks, 0);
+  std::vector<std::size_t> sent(ranks);
   std::vector<InteractionRecord> out;
   for (int r = 0; r < ranks; ++r) {
-    counts[static_cast<std::size_t>(rank_) * ranks + r] = to[r].size();
+    sent[r] = to[r].size();
     for (const Index k : to[r]) out.push_back(record_of(s, k));
   }
-  comm::sum_over_ranks(counts);
   std::vector<std::size_t> from;
-  const std::vector<InteractionRecord> in = send_records(out, counts, rank_, ranks, from);
+  const std::vector<InteractionRecord> in = send_records(out, sent, rank_, ranks, from);
   const auto before = [&](auto& v, auto&& field) {
     std::remove_reference_t<decltype(v)> ghosts;
     ghosts.reserve(in.size());

@@ -129,9 +129,12 @@ void Simulation::rebuild_neighbours() {
   merge_array(s.shear_force, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.moment, [](std::size_t) { return Vec3(Vec3::Zero()); });
   merge_array(s.normal_force, [](std::size_t) { return 0.0; });
-  // (On several ranks assign_ranks sets the layout, once the ghosts are in.)
-  if (!by_share) interactions.build_adjacency(particles.size(), force_block_size(particles.size()));
-  apart_wake_.assign(total, 0);  // the displacements restart from 0
+  // The displacements restart from 0: no contact asleep. (On several ranks
+  // assign_ranks sets the layout, once the ghosts are in: set_layout.)
+  if (!by_share) {
+    interactions.build_adjacency(particles.size(), force_block_size(particles.size()));
+    apart_wake_.assign(total, 0);
+  }
 
   rebuild_body_contacts();
   // The candidate buffer is not kept between builds (8 bytes per pair: it
