@@ -35,11 +35,13 @@ void Simulation::mark_body_build() {
 }
 
 void Simulation::rebuild_body_contacts() {
-  share_all_kinematics();  // the search reads every DE's position (on several ranks)
   // Candidates: DEs within their radius plus the skin of a wall or body; the
-  // shear history of contacts that persist is carried over.
+  // shear history of contacts that persist is carried over. On several ranks
+  // each lists those of its own DEs, which it holds up to date, and every rank
+  // gets every rank's (core/decomposition.cpp).
   std::vector<BodyContact> next;
-  const std::size_t n = particles.size();
+  const bool by_share = ranks_current();
+  const std::size_t lo = by_share ? rank_begin() : 0, hi = by_share ? rank_end() : particles.size();
   const Index n_walls = static_cast<Index>(walls.size());
   auto carry = [&](Index body, Index p) {
     BodyContact bc;
@@ -58,14 +60,15 @@ void Simulation::rebuild_body_contacts() {
     next.push_back(bc);
   };
   for (Index w = 0; w < n_walls; ++w)
-    for (std::size_t p = 0; p < n; ++p)
+    for (std::size_t p = lo; p < hi; ++p)
       if (walls[w].distance(particles.position[p]) < particles.radius[p] + skin_) carry(w, static_cast<Index>(p));
   for (Index b = 0; b < bodies.size(); ++b)
-    for (std::size_t p = 0; p < n; ++p) {
+    for (std::size_t p = lo; p < hi; ++p) {
       Vec3 normal;
       if (bodies[b].signed_distance(particles.position[p], normal) < particles.radius[p] + skin_)
         carry(n_walls + b, static_cast<Index>(p));
     }
+  if (by_share) gather_body_contacts(next);
   body_contacts = std::move(next);
 }
 

@@ -38,12 +38,11 @@ bool Simulation::needs_rebuild() const {
 
 void Simulation::rebuild_neighbours() {
   ScopedPhase timer(timers, Phase::Neighbour);
-  // On several ranks: every DE's position, for the search, and each rank's own
-  // interactions alone, which it merges with the pairs it finds
-  // (core/decomposition.cpp; assign_ranks then shares them out anew).
+  // On several ranks: each rank's own interactions alone, which it merges with
+  // the pairs it finds among the DEs near its own (core/decomposition.cpp;
+  // assign_ranks then shares them out anew).
   const bool by_share = ranks_current();
   if (by_share) {
-    share_all_kinematics();
     keep_own_interactions();
   } else if (store_is_local_) {  // (the DEs added or removed between two steps on several ranks)
     throw std::logic_error("rebuild_neighbours: the DEs changed while the ranks held their own interactions");

@@ -108,6 +108,11 @@ class Simulation {
   std::size_t border_interaction_count() const { return border_interaction_records_; }
   std::size_t border_de_count() const { return border_de_records_; }
   std::size_t border_message_count() const { return border_messages_; }
+  // At the builds (on several ranks): the DE records sent and the cells listed
+  // (8 B each, received by every rank), over all ranks, and the builds.
+  std::size_t build_de_record_count() const { return build_de_records_; }
+  std::size_t build_cell_count() const { return build_cell_records_; }
+  std::int64_t builds_by_share() const { return builds_by_share_; }
   // Elastic energy at the current positions, from scratch (used at t = 0).
   double compute_elastic_energy() const;
   // Bytes of the per-step arrays beyond the particle and interaction stores
@@ -156,6 +161,19 @@ class Simulation {
   void assign_ranks();
   // The candidate pairs of the list, within R_i + R_j + skin, into pair_buffer_.
   void find_candidate_pairs();
+  // A build on several ranks: the kinematics of the other ranks' DEs near this
+  // rank's (the ghost layer), and the DEs it holds up to date (in increasing
+  // order, and marked in fresh_);
+  // once the shares and the store have changed, those of its new DEs and of the
+  // ends of its interactions that it still lacks. The wall and body contacts
+  // listed by each rank, to every rank.
+  std::vector<Index> share_ghost_layer();
+  void fetch_new_kinematics(const std::vector<std::size_t>& old_shares);
+  void gather_body_contacts(std::vector<BodyContact>& contacts);
+  std::vector<std::uint8_t> fresh_;  // per DE, during a build: 1 if up to date here
+  // DE records sent at the builds by share and cells listed, over all ranks.
+  std::size_t build_de_records_ = 0, build_cell_records_ = 0;
+  std::int64_t builds_by_share_ = 0;
   // Several ranks whose shares are of the current DEs: a build searches and reads
   // by share.
   bool ranks_current() const { return !rank_des_.empty() && rank_des_.back() == particles.size(); }

@@ -139,6 +139,12 @@ nlohmann::json standard_summary(const Simulation& sim, const LoopResult& loop, c
     j["border_interactions"] = sim.border_interaction_count();
     j["border_des"] = sim.border_de_count();
     j["border_messages"] = sim.border_message_count();
+    // A build's exchange, the mean over this session's builds by share: the DE
+    // records sent (the ghost layer, then the new shares' missing DEs) and the
+    // cells listed (each received by every rank), over all ranks.
+    const double builds = static_cast<double>(std::max<std::int64_t>(1, sim.builds_by_share()));
+    j["build_de_records"] = static_cast<double>(sim.build_de_record_count()) / builds;
+    j["build_cells"] = static_cast<double>(sim.build_cell_count()) / builds;
   }
   j["wall_s"] = loop.wall_s;
   j["particle_steps_per_s"] =

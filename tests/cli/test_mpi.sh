@@ -64,6 +64,15 @@ passed=$((passed + 1))
 ref_args=("$SRC/examples/impact-reference.toml" --set simulation.duration_s=0.0005)
 on_ranks 1 2 "$WORK/ref-1x2" "${ref_args[@]}"
 check_on reference "$WORK/ref-1x2" damage.csv "2x1 3x1" "${ref_args[@]}"
+# A build sends each rank the DEs near its share (a layer), not every DE: over the
+# 3 ranks, fewer than half the 2 x 39,023 records of every DE to both other ranks.
+/usr/bin/python3 - "$WORK/reference-3x1/summary.json" <<'PY' || fail "a build on 3 ranks sent more than a layer of DEs"
+import json, sys
+s = json.load(open(sys.argv[1]))
+sent, whole = s["build_de_records"], s["n_particles"] * (s["ranks"] - 1)
+print(f"a build on 3 ranks: {sent:.0f} DE records sent, against {whole} for every DE")
+sys.exit(0 if s["neighbour_rebuilds"] > 1 and 0 < sent < 0.5 * whole else 1)
+PY
 # The same with each cut one block further at every other build of the list, so
 # that DEs and their interactions change rank at nearly every build (38 in the run).
 export DEMCRETE_TEST_MOVE_SHARES=1
