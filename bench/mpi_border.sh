@@ -3,8 +3,10 @@
 # block on P ranks of 1 thread (P from RANKS, oversubscribed: the figures are
 # counts, not times), its DEs put in Morton order as the slab's are (so that
 # shares are compact pieces of the block, not slabs of its lattice), with, per rank, its DEs, the DE and interaction records it
-# sends a step (72 B and 88 B each), the bytes, and the messages; and whether
-# final.csv is identical to one rank's.
+# sends a step (72 B and 88 B each), the bytes, and the messages; at a build
+# (the mean over the run's builds) the DE records it sends (80 B each: the ghost
+# layer, then what the new shares lack) and the cells every rank lists (8 B
+# each, received by every rank); and whether final.csv is identical to one rank's.
 # usage: bench/mpi_border.sh [N=320000] [STEPS=20] [RANKS="2 4 8 16"]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -41,12 +43,15 @@ done
 "$python" - "$work" $rank_counts <<'PY'
 import filecmp, json, sys
 w, counts = sys.argv[1], [int(p) for p in sys.argv[2:]]
-print("ranks  DEs/rank  DE records/rank  interaction records/rank  kB/rank a step  messages/rank  same bits")
+print("ranks  DEs/rank  DE records/rank  interaction records/rank  kB/rank a step  messages/rank  "
+      "build: DE records/rank  kB/rank  cells  kB every rank receives  same bits")
 for p in counts:
     s = json.load(open(f"{w}/ranks-{p}/summary.json"))
     m = s["n_particles"] / p
     des, inter, msgs = s["border_des"] / p, s["border_interactions"] / p, s["border_messages"] / p
+    build_des, cells = s["build_de_records"] / p, s["build_cells"]
     same = filecmp.cmp(f"{w}/ranks-1/final.csv", f"{w}/ranks-{p}/final.csv", shallow=False)
     print(f"{p:5d}  {m:8.0f}  {des:15.0f}  {inter:24.0f}  {(72 * des + 88 * inter) / 1e3:14.1f}  {msgs:13.2f}  "
+          f"{build_des:22.0f}  {80 * build_des / 1e3:7.1f}  {cells:5.0f}  {8 * cells / 1e3:22.1f}  "
           f"{'yes' if same else 'NO'}")
 PY

@@ -3,12 +3,13 @@
 measured on this machine (docs/performance.md, "MPI ranks: measured, and
 modelled to 64 nodes"). Prints, for P nodes of one rank each, the time of a step
 split into its parts and the parallel efficiency, for the exchange as it is and
-for the decomposition the next steps give (docs/parallel.md, What this is not yet).
+with snapshots written in pieces (docs/parallel.md, What this is not yet).
 
 usage: bench/mpi_model.py [DES=2e6] [SNAPSHOT_EVERY=0]  (a VTK snapshot or a
 checkpoint every SNAPSHOT_EVERY steps, 0: none; each copies every DE to every
 rank and every interaction to rank 0; a series row copies nothing)
 """
+import math
 import sys
 
 DES = float(sys.argv[1]) if len(sys.argv) > 1 else 2e6
@@ -33,10 +34,22 @@ def messages(p):
 # Measured: the build of the neighbour list is 3.9 % of the reference impact's
 # step (bench/README.md); 3.65 % is the search for candidate pairs (perf, its
 # first 2 ms on 1 thread) and 0.25 % the merge into the store and the wall and
-# missile contact lists, both of which each rank does for its share. At a build
-# every rank receives every DE's kinematics (72 B each), for its search.
+# missile contact lists, both of which each rank does for its share.
 SEARCH_FRACTION, MERGE_FRACTION = 0.0365, 0.0025
-WHOLE_B = 72
+# Measured (bench/mpi_build.sh 3e-4 "2 4 8 16", the reference impact on 2 to 16
+# ranks): at a build a rank sends the ghost layer of its neighbours' shares and
+# the DEs the new shares lack, 2.9-3.1 times the DE records it sends a step
+# (80 B against 72 B each); every rank receives every rank's list of cells, one
+# cell per 6.8 DEs (8 B each); about ten collectives (the tables of counts,
+# the lists of cells and contacts, a flag). On the block, the DE records are 36 %
+# of the bytes a step sends (bench/mpi_border.sh, 16 and 32 ranks).
+GHOST_OVER_STEP_DES = 3.1
+DE_SHARE_OF_BORDER = 0.36
+DES_PER_CELL, CELL_B = 6.8, 8
+BUILD_COLLECTIVES = 10
+# Assumed: each rank tests every other rank's cells against its own (a box,
+# then a binary search for the few inside it) at 2 ns a cell.
+CELL_TEST_S = 2e-9
 # A VTK snapshot or a checkpoint copies every DE (120 B) to every rank and every
 # interaction (84 B, 8.5 a DE) to rank 0, which writes it: rank 0 receives it all.
 SNAPSHOT_B = 120 + 84 * 8.5
@@ -44,18 +57,22 @@ SNAPSHOT_B = 120 + 84 * 8.5
 
 def step_parts(des, p, now):
     """Seconds of a step on each of P ranks: the divided computing, the list's
-    build, the border exchange, and the copies of every DE at a build and at a
-    snapshot (a step's share of them). now: every rank receives every DE's
-    kinematics before a build, and every DE and (rank 0) every interaction at a
-    snapshot; then: a ghost layer at a build, snapshots written in pieces, and
-    nothing copied whole."""
+    build, the border exchange, and the copies at a build and at a snapshot (a
+    step's share of them). At a build (now and then): the ghost layer, the
+    lists of cells and the collectives. now: every DE to every rank and (rank 0)
+    every interaction at a snapshot; then: snapshots written in pieces."""
     m = des / p
     compute = des / NODE_RATE
     divided = compute * (1 - SEARCH_FRACTION - MERGE_FRACTION) / p
     build = compute * (SEARCH_FRACTION + MERGE_FRACTION) / p
     border = 0.0 if p == 1 else BORDER_B * m ** (2 / 3) / BANDWIDTH + messages(p) * LATENCY
-    copied = WHOLE_B / STEPS_PER_BUILD + (SNAPSHOT_B / SNAPSHOT_EVERY if SNAPSHOT_EVERY else 0.0)
-    whole = copied * des * (p - 1) / p / BANDWIDTH if now else 0.0
+    if p > 1:
+        ghost = GHOST_OVER_STEP_DES * DE_SHARE_OF_BORDER * 80 / 72 * BORDER_B * m ** (2 / 3) / BANDWIDTH
+        cells = des / DES_PER_CELL * (CELL_B * (p - 1) / p / BANDWIDTH + CELL_TEST_S)
+        collectives = BUILD_COLLECTIVES * math.log2(p) * LATENCY + messages(p) * LATENCY
+        build += (ghost + cells + collectives) / STEPS_PER_BUILD
+    snapshot = SNAPSHOT_B / SNAPSHOT_EVERY * des * (p - 1) / p / BANDWIDTH if SNAPSHOT_EVERY else 0.0
+    whole = snapshot if now else 0.0
     return divided, build, border, whole
 
 
