@@ -457,7 +457,13 @@ std::vector<Index> Simulation::share_ghost_layer() {
   }
   double volume = 1.0;
   for (int a = 0; a < 3; ++a) volume *= static_cast<double>(std::max(0L, box_hi[a] - box_lo[a] + 1));
-  const bool table = volume <= 64.0 * static_cast<double>(hi - lo) + 4096.0;
+  // (DEMCRETE_TEST_CELL_LIST=1, for the tests: the binary search always, which
+  // must change no bit.)
+  static const bool list_for_tests = [] {
+    const char* v = std::getenv("DEMCRETE_TEST_CELL_LIST");
+    return v && std::string(v) == "1";
+  }();
+  const bool table = !list_for_tests && volume <= 64.0 * static_cast<double>(hi - lo) + 4096.0;
   const auto in_box = [&](const Cell& c) {  // (and a cell: the box may reach a cell beyond the clamp)
     for (int a = 0; a < 3; ++a)
       if (c[a] < box_lo[a] || c[a] > box_hi[a] || c[a] < -kCellLimit || c[a] >= kCellLimit) return false;

@@ -74,10 +74,12 @@ print(f"a build on 3 ranks: {sent:.0f} DE records sent, against {whole} for ever
 sys.exit(0 if s["neighbour_rebuilds"] > 1 and 0 < sent < 0.5 * whole else 1)
 PY
 # The same with each cut one block further at every other build of the list, so
-# that DEs and their interactions change rank at nearly every build (38 in the run).
-export DEMCRETE_TEST_MOVE_SHARES=1
+# that DEs and their interactions change rank at nearly every build (38 in the run),
+# and the ghost layer's cells looked up in their sorted list (as when a DE has flown
+# far away) rather than in a table.
+export DEMCRETE_TEST_MOVE_SHARES=1 DEMCRETE_TEST_CELL_LIST=1
 check_on reference-moved "$WORK/ref-1x2" damage.csv "3x1" "${ref_args[@]}"
-unset DEMCRETE_TEST_MOVE_SHARES
+unset DEMCRETE_TEST_MOVE_SHARES DEMCRETE_TEST_CELL_LIST
 passed=$((passed + 1))
 
 # Stopped by SIGTERM on 2 ranks, continued on 1 and on 3: the bits of a run never stopped.
