@@ -2,8 +2,9 @@
 # block), gives the same bits (final.csv, series.csv): a bonded block, the
 # uniaxial test and 0.5 ms of the reference impact (also with the shares moved
 # at every other build of the list). A run stopped on 2 ranks restarts on 1 and
-# on 3 to the same bits; a divergence one rank finds stops every rank with one
-# rank's line; a refused folder stops every rank with exit 2 (docs/parallel.md).
+# on 3 to the same bits (the block; the reference impact on 3, through its builds);
+# a divergence one rank finds stops every rank with one rank's line; a refused
+# folder stops every rank with exit 2 (docs/parallel.md).
 source "$(dirname "$0")/common.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
 export OMPI_MCA_rmaps_base_oversubscribe=1
@@ -29,6 +30,31 @@ check_on() {  # name reference files pairs args...
     same_as "$reference" "$WORK/$name-$pair" "$name, $ranks ranks x $threads threads"
     for f in $files; do cmp "$reference/$f" "$WORK/$name-$pair/$f" || fail "$name: $f differs"; done
   done
+}
+
+# Runs ARGS on 2 ranks into OUT and stops it by SIGTERM sent to one rank alone
+# (the last started), as a rank's process may get it, once it has checkpointed
+# and passed a quarter of REF_SERIES's rows: the ranks agree on it after the step
+# and all stop there, not completed.
+stop_on_2_ranks() {  # out ref_series args...
+  local out=$1 ref_series=$2 pid ranks rank_pid="" status=0
+  shift 2
+  mpirun -np 2 "$DEMCRETE" run "$@" --out "$out" --threads 1 --quiet --set simulation.vtk_every=-1 < /dev/null &
+  pid=$!
+  # (One listing a poll: the ranks may start between two.)
+  for _ in $(seq 3000); do
+    ranks=$(pgrep -P "$pid" || true)
+    if [ "$(grep -c . <<< "$ranks")" -ge 2 ]; then
+      rank_pid=$(tail -1 <<< "$ranks")
+      break
+    fi
+    sleep 0.01
+  done
+  [ -n "$rank_pid" ] || fail "no rank process found under mpirun"
+  signal_mid_run TERM "$rank_pid" "$out" "$ref_series"
+  wait "$pid" || status=$?
+  [ "$status" -ne 0 ] || fail "the stopped run ($out) exited 0"
+  grep -q '"completed": false' "$out/summary.json" || fail "the stopped run's summary ($out) does not say so"
 }
 
 passed=0
@@ -83,34 +109,22 @@ unset DEMCRETE_TEST_MOVE_SHARES DEMCRETE_TEST_CELL_LIST
 passed=$((passed + 1))
 
 # Stopped by SIGTERM on 2 ranks, continued on 1 and on 3: the bits of a run never stopped.
-# The signal goes to one rank alone (the last started), as a rank's process may get it:
-# the ranks agree on it after the step and all stop there.
 long_args=("$WORK/block.toml" --set simulation.steps=3000 --set simulation.checkpoint_every_steps=100)
 "$DEMCRETE" run "${long_args[@]}" --out "$WORK/whole" --threads 1 --quiet --set simulation.vtk_every=-1
-mpirun -np 2 "$DEMCRETE" run "${long_args[@]}" --out "$WORK/stopped" --threads 1 --quiet --set simulation.vtk_every=-1 \
-  < /dev/null &
-pid=$!
-# (One listing a poll: the ranks may start between two.)
-rank_pid=""
-for _ in $(seq 3000); do
-  ranks=$(pgrep -P "$pid" || true)
-  if [ "$(grep -c . <<< "$ranks")" -ge 2 ]; then
-    rank_pid=$(tail -1 <<< "$ranks")
-    break
-  fi
-  sleep 0.01
-done
-[ -n "$rank_pid" ] || fail "no rank process found under mpirun"
-signal_mid_run TERM "$rank_pid" "$WORK/stopped" "$WORK/whole/series.csv"
-status=0
-wait "$pid" || status=$?
-[ "$status" -ne 0 ] || fail "the stopped run exited 0"
-grep -q '"completed": false' "$WORK/stopped/summary.json" || fail "the stopped run's summary does not say so"
+stop_on_2_ranks "$WORK/stopped" "$WORK/whole/series.csv" "${long_args[@]}"
 cp -r "$WORK/stopped" "$WORK/stopped-3"
 "$DEMCRETE" run --restart "$WORK/stopped" --threads 1 --quiet || fail "restart on 1 rank"
 mpirun -np 3 "$DEMCRETE" run --restart "$WORK/stopped-3" --threads 1 --quiet || fail "restart on 3 ranks"
 same_as "$WORK/whole" "$WORK/stopped" "stopped on 2 ranks, continued on 1"
 same_as "$WORK/whole" "$WORK/stopped-3" "stopped on 2 ranks, continued on 3"
+# The same for the reference impact, whose list is built every few tens of steps:
+# on 3 ranks the builds after the restart start from the whole state the
+# checkpoint holds and move the shares (DEMCRETE_TEST_MOVE_SHARES).
+stop_on_2_ranks "$WORK/ref-stopped" "$WORK/ref-1x2/series.csv" "${ref_args[@]}" \
+  --set simulation.checkpoint_every_steps=200
+DEMCRETE_TEST_MOVE_SHARES=1 mpirun -np 3 "$DEMCRETE" run --restart "$WORK/ref-stopped" --threads 1 --quiet ||
+  fail "the reference impact: restart on 3 ranks"
+same_as "$WORK/ref-1x2" "$WORK/ref-stopped" "the reference impact stopped on 2 ranks, continued on 3"
 passed=$((passed + 1))
 
 # A divergence one rank alone finds (DEMCRETE_TEST_NAN_AT_STEP: the last DE, which
