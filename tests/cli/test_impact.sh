@@ -23,3 +23,16 @@ last = float(rows[-1][3])
 assert abs(last - scabbed) <= 0.05 + 0.01 * scabbed, f"{last} kg beyond the rear face, summary {scabbed}"
 PY
   fail "rear_face_mass.py disagrees with the run"
+# tools/section_states.py: the concrete links of a section by state, every one counted once.
+/usr/bin/python3 "$SRC/tools/section_states.py" "$WORK/out/sections/links_t0.350ms.csv" > "$WORK/states.txt" ||
+  fail "section_states.py: exit $?"
+/usr/bin/python3 - "$WORK/out/sections/links_t0.350ms.csv" "$WORK/states.txt" <<'PY' ||
+import csv, sys
+rows = [r for r in csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#")) if r["steel"] != "1"]
+lines = open(sys.argv[2]).read().splitlines()
+counted = sum(int(l.split()[1]) for l in lines[2:] if len(l.split()) == 3 and l.split()[1].isdigit())
+ever = sum(int(l.split()[2]) for l in lines[2:] if len(l.split()) == 3 and l.split()[1].isdigit())
+assert counted == len(rows), f"{counted} links counted, {len(rows)} in the section"
+assert ever == sum(r["ever_hardened"] == "1" for r in rows), "ever hardened"
+PY
+  fail "section_states.py miscounts the section"
