@@ -8,4 +8,5 @@ plot_impact      the plots of impact runs, with plot_sections and plot_slab
 plots            plot_results.py: the common plots, then the run type's (RUN_TYPE_PLOTS)
 impact_runs, compare_impacts   compare_impacts.py
 compare_curves   compare_curves.py
+impact_tables    rear_face_mass.py and section_states.py: tables of an impact run for the docs
 """
