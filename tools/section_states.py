@@ -7,7 +7,7 @@ usage: tools/section_states.py OUT/sections/links_TAG.csv [...]
 For each section file (written by an impact run at its section times and at the end:
 the links within the band around the mid-plane), the concrete links (steel links left
 out) in each state (SPEC 3.1), split by `ever_hardened`, and the links that have ever
-hardened and are broken now."""
+hardened and are broken now, and of them those that lost their cohesion by sliding."""
 import os
 import sys
 

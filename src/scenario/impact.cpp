@@ -308,7 +308,7 @@ class ImpactRun : public PreparedRun {
       links << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << " band_m=" << band << "\n";
       // The links (intact or broken) and the contacts that have compacted; reached_hardening
       // marks those of the paper's hardening count (docs/model.md).
-      links << "x_m,z_m,state,ever_hardened,reached_hardening,normal_force_n,steel\n";
+      links << "x_m,z_m,state,ever_hardened,reached_hardening,broke_in_shear,normal_force_n,steel\n";
       for (std::size_t k = 0; k < s.size(); ++k) {
         const LinkHistory& hist = s.history[k];
         const bool contact = hist.kind == InteractionKind::Contact;
@@ -317,8 +317,9 @@ class ImpactRun : public PreparedRun {
         if (std::fabs(mid.y() - y_mid) > band) continue;
         const bool reached = contact ? hist.max_closure > 0.0 && s.normal_force[k] < 0.0
                                      : hist.kind == InteractionKind::ConcreteLink && (hist.flags & kEverHardened);
-        links << fmt::format("{:.6g},{:.6g},{},{},{},{:.6g},{}\n", mid.x(), mid.z(), link_state_name(reported_state(hist)),
-                             (hist.flags & kEverHardened) ? 1 : 0, reached ? 1 : 0, s.normal_force[k],
+        links << fmt::format("{:.6g},{:.6g},{},{},{},{},{:.6g},{}\n", mid.x(), mid.z(),
+                             link_state_name(reported_state(hist)), (hist.flags & kEverHardened) ? 1 : 0,
+                             reached ? 1 : 0, (hist.flags & kBrokeInShear) ? 1 : 0, s.normal_force[k],
                              (hist.flags & kWasSteel) ? 1 : 0);
       }
     });

@@ -114,4 +114,8 @@ def section_states(path):
             print(f"{state:>12} {total:7d} {count[(state, True)]:22d}")
     broken = count[("broken", True)]
     share = f"{100.0 * broken / ever:.1f} %" if ever else "-"
-    print(f"ever hardened and broken now: {broken} of {ever} ({share})\n")
+    line = f"ever hardened and broken now: {broken} of {ever} ({share})"
+    if links and "broke_in_shear" in links[0]:
+        shear = sum(1 for r in links if r["ever_hardened"] == "1" and r["state"] == "broken" and r["broke_in_shear"] == "1")
+        line += f", {shear} of them by sliding"
+    print(line + "\n")
