@@ -38,7 +38,7 @@ void Simulation::rebuild_body_contacts() {
   // Candidates: DEs within their radius plus the skin of a wall or body; the
   // shear history of contacts that persist is carried over. On several ranks
   // each lists those of its own DEs, which it holds up to date, and every rank
-  // gets every rank's (core/decomposition.cpp).
+  // gets every rank's (core/ghost_layer.cpp).
   std::vector<BodyContact> next;
   const bool by_share = ranks_current();
   const std::size_t lo = by_share ? rank_begin() : 0, hi = by_share ? rank_end() : particles.size();

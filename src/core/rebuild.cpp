@@ -39,7 +39,7 @@ bool Simulation::needs_rebuild() const {
 void Simulation::rebuild_neighbours() {
   ScopedPhase timer(timers, Phase::Neighbour);
   // On several ranks: each rank's own interactions alone, which it merges with
-  // the pairs it finds among the DEs near its own (core/decomposition.cpp;
+  // the pairs it finds among the DEs near its own (core/ghost_layer.cpp;
   // assign_ranks then shares them out anew).
   const bool by_share = ranks_current();
   if (by_share) {
@@ -51,7 +51,7 @@ void Simulation::rebuild_neighbours() {
   // DEs moved from outside the step: no interaction is known to be at rest.
   const bool moved_from_outside = rebuild_requested_;
   rebuild_requested_ = false;
-  find_candidate_pairs();  // core/decomposition.cpp: each rank searches its share
+  find_candidate_pairs();  // core/ghost_layer.cpp: each rank searches its share
 
   // Merge the sorted candidate pairs with the sorted store: links (intact or
   // broken) and compacted contacts are kept for good; contacts are kept, with their shear history,

@@ -161,12 +161,11 @@ class Simulation {
   void assign_ranks();
   // The candidate pairs of the list, within R_i + R_j + skin, into pair_buffer_.
   void find_candidate_pairs();
-  // A build on several ranks: the kinematics of the other ranks' DEs near this
-  // rank's (the ghost layer), and the DEs it holds up to date (in increasing
-  // order, and marked in fresh_);
-  // once the shares and the store have changed, those of its new DEs and of the
-  // ends of its interactions that it still lacks. The wall and body contacts
-  // listed by each rank, to every rank.
+  // A build on several ranks (core/ghost_layer.cpp): the kinematics of the other
+  // ranks' DEs near this rank's (the ghost layer), and the DEs it holds up to
+  // date (in increasing order, and marked in fresh_); once the shares and the
+  // store have changed, those of its new DEs and of the ends of its interactions
+  // that it still lacks. The wall and body contacts listed by each rank, to every rank.
   std::vector<Index> share_ghost_layer();
   void fetch_new_kinematics(const std::vector<std::size_t>& old_shares);
   void gather_body_contacts(std::vector<BodyContact>& contacts);
