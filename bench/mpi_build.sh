@@ -15,10 +15,7 @@ duration=${1:-3e-4}
 rank_counts=${2:-2 4 8 16}
 demcrete=${DEMCRETE:-$root/build/app/demcrete}
 python=${PYTHON:-/usr/bin/python3}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export OMP_WAIT_POLICY=PASSIVE
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$root/bench/mpi_oversubscribed.sh"
 echo "date: $(date -I)  machine: $(nproc) cores  the reference impact's first $duration s  binary: $demcrete"
 args=(--threads 1 --quiet --set "simulation.duration_s=$duration" --set simulation.vtk_every=-1)
 "$demcrete" run "${args[@]}" --out "$work/ranks-1" > /dev/null

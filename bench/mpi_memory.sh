@@ -13,10 +13,7 @@ rank_counts=${3:-"1 2 3"}
 demcrete=${DEMCRETE:-$root/build/app/demcrete}
 make_block=${MAKE_BLOCK:-$root/../shared/bench/make_block.py}
 python=${PYTHON:-/usr/bin/python3}
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-export OMP_WAIT_POLICY=PASSIVE
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$root/bench/mpi_oversubscribed.sh"
 source "$root/bench/block_scenario.sh"
 echo "date: $(date -I)  machine: $(nproc) cores  DEs: $n  steps: $steps  binary: $demcrete"
 write_block_scenario "$python" "$make_block" "$n" "$work" "$steps" "$steps"

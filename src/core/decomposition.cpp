@@ -420,11 +420,7 @@ void Simulation::share_state() {
   // they write goes to their private folder, docs/parallel.md).
   const int ranks = static_cast<int>(rank_des_.size()) - 1;
   InteractionStore& s = interactions;
-  std::vector<unsigned long long> counts(ranks, 0);
-  counts[rank_] = s.size() - ghost_count_;
-  comm::sum_over_ranks(counts);
-  std::vector<std::size_t> begin(ranks + 1, 0);
-  for (int r = 0; r < ranks; ++r) begin[r + 1] = begin[r] + counts[r];
+  const std::vector<std::size_t> begin = exchange::piece_begins(s.size() - ghost_count_, rank_, ranks);
   const bool writer = rank_ == 0;
   const auto whole = [&](auto& v) {
     if (!writer) {

@@ -1,6 +1,7 @@
 // What the ranks of a run exchange (docs/parallel.md), shared by the step's
 // exchanges (core/decomposition.cpp) and a build's (core/ghost_layer.cpp).
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -51,6 +52,28 @@ std::vector<Record> send_to_ranks(const std::vector<Record>& out, const std::vec
   std::vector<Record> in(recv_begin.back());
   comm::exchange(send_peer, send_begin, out.data(), recv_peer, recv_begin, in.data(), sizeof(Record));
   return in;
+}
+
+// Where each rank's piece starts in the array of every rank's pieces in rank
+// order (ranks + 1 entries), from this rank's count: one reduction.
+inline std::vector<std::size_t> piece_begins(std::size_t count, int rank, int ranks) {
+  std::vector<unsigned long long> counts(ranks, 0);
+  counts[rank] = count;
+  comm::sum_over_ranks(counts);
+  std::vector<std::size_t> begin(ranks + 1, 0);
+  for (int r = 0; r < ranks; ++r) begin[r + 1] = begin[r] + static_cast<std::size_t>(counts[r]);
+  return begin;
+}
+
+// Every rank's `own`, in rank order, to every rank (T holds no pointers);
+// `begin` gets where each rank's piece starts.
+template <class T>
+std::vector<T> every_rank_pieces(const std::vector<T>& own, int rank, int ranks, std::vector<std::size_t>& begin) {
+  begin = piece_begins(own.size(), rank, ranks);
+  std::vector<T> every(begin[ranks]);
+  std::copy(own.begin(), own.end(), every.begin() + static_cast<std::ptrdiff_t>(begin[rank]));
+  comm::share_pieces(every, begin);
+  return every;
 }
 
 }  // namespace demcrete::exchange

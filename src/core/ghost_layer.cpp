@@ -23,6 +23,7 @@ namespace demcrete {
 namespace {
 
 using exchange::BorderDe;
+using exchange::every_rank_pieces;
 using exchange::send_to_ranks;
 
 // A DE's kinematics with its index, sent at a build.
@@ -155,14 +156,8 @@ std::vector<Index> Simulation::share_ghost_layer() {
     return it != cells.end() && *it == key ? it - cells.begin() : -1;
   };
   // Every rank's cells to every rank.
-  std::vector<unsigned long long> counts(ranks, 0);
-  counts[rank_] = cells.size();
-  comm::sum_over_ranks(counts);
-  std::vector<std::size_t> begin(ranks + 1, 0);
-  for (int r = 0; r < ranks; ++r) begin[r + 1] = begin[r] + counts[r];
-  std::vector<std::uint64_t> every(begin[ranks]);
-  std::copy(cells.begin(), cells.end(), every.begin() + static_cast<std::ptrdiff_t>(begin[rank_]));
-  comm::share_pieces(every, begin);
+  std::vector<std::size_t> begin;
+  std::vector<std::uint64_t> every = every_rank_pieces(cells, rank_, ranks, begin);
   // For each of this rank's cells, in increasing order, the other ranks with a
   // DE in it or next to it.
   const auto coordinate = [](std::uint64_t key, int shift) {
@@ -278,14 +273,8 @@ void Simulation::gather_body_contacts(std::vector<BodyContact>& contacts) {
   // list to every rank, in rank order, then ordered by body alone (stably: the
   // shares are in DE order), which is the list of every DE, by (body, DE).
   const int ranks = static_cast<int>(rank_des_.size()) - 1;
-  std::vector<unsigned long long> counts(ranks, 0);
-  counts[rank_] = contacts.size();
-  comm::sum_over_ranks(counts);
-  std::vector<std::size_t> begin(ranks + 1, 0);
-  for (int r = 0; r < ranks; ++r) begin[r + 1] = begin[r] + counts[r];
-  std::vector<BodyContact> every(begin[ranks]);
-  std::copy(contacts.begin(), contacts.end(), every.begin() + static_cast<std::ptrdiff_t>(begin[rank_]));
-  comm::share_pieces(every, begin);
+  std::vector<std::size_t> begin;
+  std::vector<BodyContact> every = every_rank_pieces(contacts, rank_, ranks, begin);
   std::stable_sort(every.begin(), every.end(),
                    [](const BodyContact& a, const BodyContact& b) { return a.body < b.body; });
   contacts = std::move(every);
