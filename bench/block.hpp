@@ -57,7 +57,8 @@ inline Footprint footprint(const Simulation& sim) {
                      static_cast<double>(sim.scratch_bytes());
   f.interaction_bytes = capacity_bytes(s.first) + capacity_bytes(s.second) +
                         capacity_bytes(s.history) + capacity_bytes(s.shear_force) + capacity_bytes(s.moment) +
-                        capacity_bytes(s.normal_force) + capacity_bytes(s.second_list);
+                        capacity_bytes(s.normal_force) + capacity_bytes(s.second_list) +
+                        capacity_bytes(s.second_list_first);
   return f;
 }
 

@@ -237,7 +237,8 @@ TEST(StepInvariants, ADeMovedFromOutsideTheStepMeetsItsNewNeighbours) {
 }
 
 // The per-DE index: interactions of DE p as first are [first_offset[p], first_offset[p+1]),
-// as second (with first in an earlier block) the entries of second_list, in increasing order.
+// as second (with first in an earlier block) the entries of second_list, in increasing order,
+// each with its first DE beside it in second_list_first.
 void expect_index_matches(const InteractionStore& st, std::size_t n, std::size_t block) {
   ASSERT_EQ(st.first_offset.size(), n + 1);
   ASSERT_EQ(st.second_offset.size(), n + 1);
@@ -246,12 +247,14 @@ void expect_index_matches(const InteractionStore& st, std::size_t n, std::size_t
   for (std::size_t k = 0; k < st.size(); ++k)
     if (st.first[k] / block < st.second[k] / block) ++crossing;
   ASSERT_EQ(st.second_list.size(), crossing);
+  ASSERT_EQ(st.second_list_first.size(), crossing);
   for (std::size_t p = 0; p < n; ++p) {
     for (Index k = st.first_offset[p]; k < st.first_offset[p + 1]; ++k) {
       ASSERT_EQ(st.first[k], p);
     }
     for (Index e = st.second_offset[p]; e < st.second_offset[p + 1]; ++e) {
       ASSERT_EQ(st.second[st.second_list[e]], p);
+      ASSERT_EQ(st.second_list_first[e], st.first[st.second_list[e]]);
       ASSERT_LT(st.first[st.second_list[e]] / block, p / block);
       if (e > st.second_offset[p]) {
         ASSERT_LT(st.second_list[e - 1], st.second_list[e]);

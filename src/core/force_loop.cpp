@@ -386,7 +386,7 @@ void Simulation::gather_forces() {
       const double rj = P.radius[p];
       for (Index e = s.second_offset[p]; e < s.second_offset[p + 1]; ++e) {
         const Index k = s.second_list[e];  // (first in an earlier block)
-        const Index i = s.first[k];
+        const Index i = s.second_list_first[e];
         const double normal_force = s.normal_force[k];
         // A contact without force (separated) holds no shear either, and a frozen
         // pair at rest gives zeros (see the force loop): nothing to add.

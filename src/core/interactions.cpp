@@ -41,10 +41,16 @@ void InteractionStore::build_adjacency(std::size_t n_particles, std::size_t bloc
   }
   second_list.resize(second_offset[n_particles]);
   second_list.shrink_to_fit();
+  second_list_first.resize(second_list.size());
+  second_list_first.shrink_to_fit();
   std::vector<Index> fill(second_offset.begin(), second_offset.end() - 1);
   // Interactions visited in increasing index: each DE's entries come out sorted.
   for (std::size_t k = 0; k < size(); ++k)
-    if (crosses(k)) second_list[fill[second[k]]++] = static_cast<Index>(k);
+    if (crosses(k)) {
+      const Index e = fill[second[k]]++;
+      second_list[e] = static_cast<Index>(k);
+      second_list_first[e] = first[k];
+    }
 }
 
 }  // namespace demcrete

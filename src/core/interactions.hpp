@@ -32,6 +32,9 @@ struct InteractionStore {
   std::vector<Index> first_offset;
   std::vector<Index> second_offset;
   std::vector<Index> second_list;
+  // first[second_list[e]] beside each entry: the gather loads that DE's position
+  // without waiting for the load of first[k] (a chain of dependent loads less).
+  std::vector<Index> second_list_first;
 
   // fn(array) for each persistent array (first, second, history, shear_force,
   // moment, normal_force): what a change of layout does to every one alike.
