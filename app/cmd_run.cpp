@@ -135,6 +135,7 @@ int run(const RunOptions& o) {
       settings.source = source;
       settings.restart_from = checkpoint;
       settings.write_files = writer;
+      settings.run_dir = comm::text_of_rank0(fs::absolute(out).string());
       if (!writer) {
         install_interrupt_handlers();
         // Stopped by a signal, it stops after the same step as rank 0, which reports it.

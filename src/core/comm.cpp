@@ -164,4 +164,15 @@ void sum_over_ranks(std::vector<unsigned long long>&) {}
 
 #endif
 
+std::string text_of_rank0(const std::string& text) {
+  if (ranks() <= 1) return text;
+  const auto length = static_cast<std::size_t>(max_over_ranks(rank() == 0 ? static_cast<int>(text.size()) : 0));
+  std::vector<char> bytes(length);
+  if (rank() == 0) bytes.assign(text.begin(), text.end());
+  std::vector<std::size_t> begin(static_cast<std::size_t>(ranks()) + 1, length);
+  begin[0] = 0;
+  share_pieces(bytes, begin);
+  return std::string(bytes.begin(), bytes.end());
+}
+
 }  // namespace demcrete::comm

@@ -4,6 +4,7 @@
 // under a launcher, and then only `demcrete run` goes on.
 #pragma once
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace demcrete::comm {
@@ -54,5 +55,8 @@ int max_over_ranks(int value);
 
 // Each entry summed over the ranks (the same on all ranks afterwards).
 void sum_over_ranks(std::vector<unsigned long long>& values);
+
+// Rank 0's `text` on every rank (what the others pass is not read).
+std::string text_of_rank0(const std::string& text);
 
 }  // namespace demcrete::comm

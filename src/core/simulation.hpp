@@ -99,6 +99,10 @@ class Simulation {
   // (every rank holds everything), everything on rank 0 and nothing elsewhere.
   std::pair<std::size_t, std::size_t> own_des() const;
   std::pair<std::size_t, std::size_t> own_interactions() const;
+  // Several ranks, each stepping its share of the current DEs (from the first
+  // step on): a rank then holds up to date its own DEs and interactions and the
+  // DEs at their other ends, and writes its piece of each VTK snapshot.
+  bool stepping_in_shares() const { return ranks_current(); }
   // At the last assignment of the shares (0 on one rank), over all ranks: the
   // interaction records sent in a step (the interactions between two ranks'
   // DEs), the DE records (the DEs another rank reads in the step, once for each

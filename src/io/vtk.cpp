@@ -1,5 +1,6 @@
 #include "io/vtk.hpp"
 
+#include <fmt/format.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -208,10 +209,23 @@ void write_body_vtu(const std::string& path, const RigidBody& body, int segments
   write_cells(path, points, VtkType::Float64, connectivity, offsets, types, {velocity}, {});
 }
 
-void write_particles_vtu(const std::string& path, const Simulation& sim, const std::vector<VtkField>& extra) {
+namespace {
+
+// The layout of a file's fields: their names, components and types, without values.
+std::vector<VtkField> declarations(const std::vector<VtkField>& fields) {
+  std::vector<VtkField> out;
+  for (const VtkField& f : fields) out.push_back({f.name, f.components, {}, f.type});
+  return out;
+}
+
+}  // namespace
+
+VtkLayout write_particles_vtu(const std::string& path, const Simulation& sim, const std::vector<VtkField>& extra,
+                              std::size_t begin, std::size_t end) {
   const ParticleStore& P = sim.particles;
-  const std::size_t n = P.size();
-  std::vector<VtkField> fields;
+  end = std::min(end, P.size());
+  begin = std::min(begin, end);
+  const std::size_t n = end - begin;
   // Positions in full; the rest in the precision a figure needs.
   VtkField radius{"radius_m", 1, {}, VtkType::Float32}, velocity{"velocity_m_s", 3, {}, VtkType::Float32};
   VtkField spin{"angular_velocity_rad_s", 3, {}, VtkType::Float32};
@@ -219,7 +233,7 @@ void write_particles_vtu(const std::string& path, const Simulation& sim, const s
   radius.values.reserve(n);
   velocity.values.reserve(3 * n);
   spin.values.reserve(3 * n);
-  for (std::size_t p = 0; p < n; ++p) {
+  for (std::size_t p = begin; p < end; ++p) {
     radius.values.push_back(P.radius[p]);
     for (int a = 0; a < 3; ++a) {
       velocity.values.push_back(P.velocity[p][a]);
@@ -228,30 +242,90 @@ void write_particles_vtu(const std::string& path, const Simulation& sim, const s
     material.values.push_back(static_cast<double>(P.material[p]));
     fixed.values.push_back(P.fixed[p]);
   }
-  fields = {radius, velocity, spin, material, fixed};
-  fields.insert(fields.end(), extra.begin(), extra.end());
-  write_vtu(path, P.position, {}, fields, {});
+  std::vector<VtkField> fields = {radius, velocity, spin, material, fixed};
+  for (const VtkField& f : extra) {
+    if (f.values.size() != P.size() * f.components) throw std::logic_error("vtk: extra field size " + f.name);
+    const auto c = static_cast<std::size_t>(f.components);
+    fields.push_back({f.name, f.components, {f.values.begin() + c * begin, f.values.begin() + c * end}, f.type});
+  }
+  const std::vector<Vec3> points(P.position.begin() + begin, P.position.begin() + end);
+  write_vtu(path, points, {}, fields, {});
+  return {declarations(fields), {}, VtkType::Float64};
 }
 
-void write_links_vtu(const std::string& path, const Simulation& sim) {
-  const InteractionStore& s = sim.interactions;
+namespace {
+
+// The links among the interactions [begin, end): their ends (pairs of DE indices)
+// and their cell fields.
+struct LinkCells {
   std::vector<std::uint32_t> lines;
+  std::vector<VtkField> fields;
+};
+
+LinkCells link_cells(const InteractionStore& s, std::size_t begin, std::size_t end) {
+  LinkCells out;
   VtkField state{"state", 1, {}, VtkType::UInt8}, force{"normal_force_n", 1, {}, VtkType::Float32};
   VtkField kind{"kind", 1, {}, VtkType::UInt8};
-  for (std::size_t k = 0; k < s.size(); ++k) {
+  for (std::size_t k = begin; k < end; ++k) {
     if (!(s.history[k].flags & (kWasCohesive | kWasSteel))) continue;
-    lines.push_back(s.first[k]);
-    lines.push_back(s.second[k]);
+    out.lines.push_back(s.first[k]);
+    out.lines.push_back(s.second[k]);
     state.values.push_back(static_cast<double>(reported_state(s.history[k])));
     force.values.push_back(s.normal_force.empty() ? 0.0 : s.normal_force[k]);
     kind.values.push_back(static_cast<double>(s.history[k].kind));
   }
-  if (lines.empty()) {
+  out.fields = {state, force, kind};
+  return out;
+}
+
+}  // namespace
+
+void write_links_vtu(const std::string& path, const Simulation& sim) {
+  const LinkCells cells = link_cells(sim.interactions, 0, sim.interactions.size());
+  if (cells.lines.empty()) {
     // No links: an empty grid is still a valid file.
     write_vtu(path, {}, {}, {}, {});
     return;
   }
-  write_vtu(path, sim.particles.position, lines, {}, {state, force, kind}, VtkType::Float32);  // lines to draw
+  write_vtu(path, sim.particles.position, cells.lines, {}, cells.fields, VtkType::Float32);  // lines to draw
+}
+
+VtkLayout write_links_piece_vtu(const std::string& path, const Simulation& sim, std::size_t begin, std::size_t end) {
+  end = std::min(end, sim.interactions.size());
+  LinkCells cells = link_cells(sim.interactions, std::min(begin, end), end);
+  std::vector<std::uint32_t> ends(cells.lines);
+  std::sort(ends.begin(), ends.end());
+  ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
+  std::vector<Vec3> points(ends.size());
+  for (std::size_t q = 0; q < ends.size(); ++q) points[q] = sim.particles.position[ends[q]];
+  for (std::uint32_t& p : cells.lines)
+    p = static_cast<std::uint32_t>(std::lower_bound(ends.begin(), ends.end(), p) - ends.begin());
+  // (Without links: no points and no cells, the fields declared empty.)
+  write_vtu(path, points, cells.lines, {}, cells.fields, VtkType::Float32);
+  return {{}, declarations(cells.fields), VtkType::Float32};
+}
+
+void write_pvtu(const std::string& path, const std::vector<std::string>& pieces, const VtkLayout& layout) {
+  std::string xml = "<?xml version=\"1.0\"?>\n"
+                    "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                    "header_type=\"UInt64\">\n<PUnstructuredGrid GhostLevel=\"0\">\n";
+  const auto declare = [&](const VtkField& f) {
+    xml += fmt::format("<PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n", type_name(f.type), f.name,
+                       f.components);
+  };
+  xml += "<PPointData>\n";
+  for (const VtkField& f : layout.point_fields) declare(f);
+  xml += "</PPointData>\n<PCellData>\n";
+  for (const VtkField& f : layout.cell_fields) declare(f);
+  xml += "</PCellData>\n<PPoints>\n";
+  declare({"Points", 3, {}, layout.points_type});
+  xml += "</PPoints>\n";
+  for (const std::string& piece : pieces) xml += "<Piece Source=\"" + piece + "\"/>\n";
+  xml += "</PUnstructuredGrid>\n</VTKFile>\n";
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << xml;
+  if (!out) throw std::runtime_error("error while writing " + path);
 }
 
 void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries) {

@@ -20,8 +20,12 @@ struct RunSettings {
   ScenarioSource source;     // recorded in the checkpoints
   std::string restart_from;  // a checkpoint to continue from (empty: from t = 0)
   // false on the MPI ranks other than 0 (docs/parallel.md): the same steps, but no
-  // VTK and no checkpoint, and series.csv in their own scratch folder.
+  // checkpoint, of the VTK snapshots only their pieces, and series.csv in their own
+  // scratch folder.
   bool write_files = true;
+  // The run's folder on every rank (rank 0's; empty: out_dir): where each rank
+  // writes its piece of a VTK snapshot when the ranks step their shares.
+  std::string run_dir;
 };
 
 // One column of series.csv: the header names the quantity and its unit.

@@ -159,8 +159,9 @@ class RunSession::Progress {
 RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings settings)
     : sim_(sim), control_(std::move(control)), settings_(std::move(settings)) {
   const fs::path out(settings_.out_dir);
-  // A rank that writes no files still takes part in each snapshot's copy of the
-  // state (several MPI ranks: every rank copies at the same steps).
+  // A rank that writes no files still takes part in each snapshot (several MPI
+  // ranks: every rank writes its piece, or takes part in the copy of the state,
+  // at the same steps); rank 0 makes the folder.
   const bool writes_vtk = control_.vtk_every > 0 && settings_.write_files;
   record_.source = settings_.source;
   const bool restart = !settings_.restart_from.empty();
@@ -230,16 +231,27 @@ void RunSession::sample() {
 
 void RunSession::snapshot() {
   ScopedPhase timer(sim_.timers, Phase::Output);
-  sim_.share_state();
-  if (!settings_.write_files) return;  // another rank writes it
   const std::string stem = fmt::format("{:08d}", sim_.step_count);
-  std::vector<VtkField> extra;
-  if (control_.particle_fields) extra = control_.particle_fields(sim_);
+  std::string particles_file = "particles_" + stem + ".vtu", links_file = "links_" + stem + ".vtu";
+  if (sim_.stepping_in_shares()) {
+    write_snapshot_pieces(stem);
+    if (!settings_.write_files) return;
+    particles_file = "particles_" + stem + ".pvtu";
+    links_file = "links_" + stem + ".pvtu";
+  } else {
+    // One rank, or several before the first step (every rank holds everything):
+    // one file of each, written by rank 0.
+    sim_.share_state();
+    if (!settings_.write_files) return;  // another rank writes it
+    std::vector<VtkField> extra;
+    if (control_.particle_fields) extra = control_.particle_fields(sim_);
+    const fs::path dir = fs::path(settings_.out_dir) / "vtk";
+    atomically(dir / particles_file, [&](const std::string& f) { write_particles_vtu(f, sim_, extra); });
+    atomically(dir / links_file, [&](const std::string& f) { write_links_vtu(f, sim_); });
+  }
   const fs::path dir = fs::path(settings_.out_dir) / "vtk";
-  atomically(dir / ("particles_" + stem + ".vtu"), [&](const std::string& f) { write_particles_vtu(f, sim_, extra); });
-  atomically(dir / ("links_" + stem + ".vtu"), [&](const std::string& f) { write_links_vtu(f, sim_); });
-  record_.particle_snapshots.push_back({sim_.time, "particles_" + stem + ".vtu", 0});
-  record_.link_snapshots.push_back({sim_.time, "links_" + stem + ".vtu", 0});
+  record_.particle_snapshots.push_back({sim_.time, particles_file, 0});
+  record_.link_snapshots.push_back({sim_.time, links_file, 0});
   atomically(dir / "particles.pvd", [&](const std::string& f) { write_pvd(f, record_.particle_snapshots); });
   atomically(dir / "links.pvd", [&](const std::string& f) { write_pvd(f, record_.link_snapshots); });
   // Rigid bodies (the missile): one surface per body, parts of one .pvd.
@@ -250,6 +262,47 @@ void RunSession::snapshot() {
   }
   if (!sim_.bodies.empty())
     atomically(dir / "bodies.pvd", [&](const std::string& f) { write_pvd(f, record_.body_snapshots); });
+}
+
+void RunSession::write_snapshot_pieces(const std::string& stem) {
+  // Each rank its own DEs and the links of its own interactions, in the run's
+  // folder, as particles_STEM_R.vtu and links_STEM_R.vtu (R its rank); once
+  // every piece is whole, rank 0 lists them in a .pvtu of each. Nothing is
+  // copied between the ranks: each holds what its pieces read up to date
+  // (Simulation::stepping_in_shares), the damage of its DEs included (their
+  // links are its own interactions or its ghosts).
+  const fs::path dir = fs::path(settings_.run_dir.empty() ? settings_.out_dir : settings_.run_dir) / "vtk";
+  const auto piece = [&](const char* kind, int r) { return fmt::format("{}_{}_{}.vtu", kind, stem, r); };
+  const auto [de_begin, de_end] = sim_.own_des();
+  const auto [k_begin, k_end] = sim_.own_interactions();
+  VtkLayout particles_layout, links_layout;
+  std::string failure;
+  try {
+    std::vector<VtkField> extra;
+    if (control_.particle_fields) extra = control_.particle_fields(sim_);
+    atomically(dir / piece("particles", comm::rank()), [&](const std::string& f) {
+      particles_layout = write_particles_vtu(f, sim_, extra, de_begin, de_end);
+    });
+    atomically(dir / piece("links", comm::rank()),
+               [&](const std::string& f) { links_layout = write_links_piece_vtu(f, sim_, k_begin, k_end); });
+  } catch (const std::exception& e) {
+    failure = e.what();
+  }
+  // Every rank learns whether every piece was written, and all stop if one was
+  // not (rank 0's .pvtu would list a piece that is not there).
+  if (comm::max_over_ranks(failure.empty() ? 0 : 1) != 0) {
+    if (failure.empty()) failure = "a VTK piece of step " + stem + " could not be written on another MPI rank";
+    throw std::runtime_error(failure);
+  }
+  if (!settings_.write_files) return;
+  std::vector<std::string> particle_pieces, link_pieces;
+  for (int r = 0; r < comm::ranks(); ++r) {
+    particle_pieces.push_back(piece("particles", r));
+    link_pieces.push_back(piece("links", r));
+  }
+  atomically(dir / ("particles_" + stem + ".pvtu"),
+             [&](const std::string& f) { write_pvtu(f, particle_pieces, particles_layout); });
+  atomically(dir / ("links_" + stem + ".pvtu"), [&](const std::string& f) { write_pvtu(f, link_pieces, links_layout); });
 }
 
 void RunSession::checkpoint() {

@@ -48,6 +48,9 @@ class RunSession {
  private:
   void sample();
   void snapshot();
+  // On several ranks stepping their shares: this rank's pieces of the snapshot,
+  // and on rank 0 the .pvtu files listing every rank's.
+  void write_snapshot_pieces(const std::string& stem);
   void checkpoint();
   void stop_if_diverged();
 

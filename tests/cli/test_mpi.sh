@@ -69,15 +69,19 @@ check_on block "$WORK/block-1x1" "" "1x2 2x1 2x2 3x1 3x2 4x1" "${block_args[@]}"
 grep -q '"ranks": 3' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 3 ranks"
 grep -q '"threads": 2' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 2 threads"
 [ -z "$(find "$WORK/block-2x1" -name '*.h5')" ] || fail "a checkpoint was written with checkpoints off"
-# VTK snapshots at steps that are not series rows (every rank takes part in each
-# snapshot's copy of the state; rank 0 writes it): the same files as one rank's.
+# VTK snapshots at steps that are not series rows, written in pieces (each rank
+# its DEs and links, rank 0 the .pvtu listing them; the first, before the ranks
+# share the DEs out, one file): the same DEs and links as one rank's snapshots.
 "$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-vtk-1" --threads 1 --quiet --set simulation.vtk_every=70
 timeout 300 mpirun -np 2 "$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-vtk-2" --threads 1 --quiet \
   --set simulation.vtk_every=70 || fail "2 ranks with VTK snapshots: exit $?"
 same_as "$WORK/block-vtk-1" "$WORK/block-vtk-2" "block with VTK, 2 ranks"
-for f in "$WORK/block-vtk-1"/vtk/*_00000140.vtu; do
-  cmp "$f" "$WORK/block-vtk-2/vtk/$(basename "$f")" || fail "$(basename "$f") differs from one rank's"
-done
+cmp "$WORK/block-vtk-1/vtk/particles_00000000.vtu" "$WORK/block-vtk-2/vtk/particles_00000000.vtu" ||
+  fail "the first snapshot on 2 ranks differs from one rank's"
+[ -f "$WORK/block-vtk-2/vtk/particles_00000140_1.vtu" ] || fail "no piece of rank 1 at step 140"
+/usr/bin/python3 "$SRC/tests/data/same_snapshots.py" "$WORK/block-vtk-1" "$WORK/block-vtk-2" ||
+  fail "the snapshots on 2 ranks differ from one rank's"
+/usr/bin/python3 "$SRC/tests/data/check_run_files.py" "$WORK/block-vtk-2" 13500 || fail "a file of the run on 2 ranks"
 passed=$((passed + 1))
 
 # The uniaxial test (2,338 DEs: one block of 2,048 on a rank, the rest on another; a third rank has none).

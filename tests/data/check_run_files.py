@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Every file a run left in its folder is whole and readable, whenever it was
 stopped (SIGKILL included): summary.json, final.csv, series.csv (every row
-complete), the .pvd indexes and each snapshot they list (with VTK's own reader),
+complete), the .pvd indexes and each snapshot they list (with VTK's own reader; a
+.pvtu of a run on several MPI ranks with every piece it lists),
 damage.csv and the sections, and the checkpoints (with HDF5's, h5py, when installed).
 Hidden ".NAME.tmp" temporaries are not outputs and are left out.
 usage: check_run_files.py OUT_DIR N_DES"""
@@ -45,7 +46,10 @@ for pvd in ["particles.pvd", "links.pvd", "bodies.pvd"]:
     for d in root.findall(".//DataSet"):
         f = path("vtk", d.get("file"))
         check(os.path.exists(f), f"{pvd} lists {d.get('file')}, which exists")
-        reader = vtk.vtkXMLUnstructuredGridReader()
+        if f.endswith(".pvtu"):  # a run on several MPI ranks: every piece it lists is there
+            for piece in ET.parse(f).getroot().findall(".//Piece"):
+                check(os.path.exists(path("vtk", piece.get("Source"))), f"{d.get('file')} lists {piece.get('Source')}")
+        reader = vtk.vtkXMLPUnstructuredGridReader() if f.endswith(".pvtu") else vtk.vtkXMLUnstructuredGridReader()
         reader.SetFileName(f)
         reader.Update()
         check(reader.GetOutput().GetNumberOfPoints() > 0, f"{d.get('file')} reads with points")

@@ -10,7 +10,7 @@ from collections import Counter
 
 import numpy as np
 
-from demcrete_tools.readers import InputError, read_series, read_summary
+from demcrete_tools.readers import InputError, read_series, read_summary, vtk_snapshot_reader
 
 
 def for_each(argv, usage, report):
@@ -42,10 +42,9 @@ def snapshots(out):
 
 
 def read_des(vtu):
-    import vtk
     from vtk.util.numpy_support import vtk_to_numpy
 
-    reader = vtk.vtkXMLUnstructuredGridReader()
+    reader = vtk_snapshot_reader(vtu)
     reader.SetFileName(vtu)
     reader.Update()
     grid = reader.GetOutput()

@@ -207,6 +207,16 @@ def section_files(out):
     return [(tag, p) for _, tag, p in sorted(found)]
 
 
+def vtk_snapshot_reader(path):
+    """A VTK reader for a snapshot listed in a .pvd: one file (.vtu), or a parallel file
+    (.pvtu, a run on several MPI ranks) whose pieces it reads as one grid."""
+    import vtk
+
+    if path.endswith(".pvtu"):
+        return vtk.vtkXMLPUnstructuredGridReader()
+    return vtk.vtkXMLUnstructuredGridReader()
+
+
 def last_snapshot(out):
     pvd = os.path.join(out, "vtk", "particles.pvd")
     if not os.path.isfile(pvd):
@@ -235,7 +245,7 @@ def read_damage_snapshot(out):
         from vtk.util.numpy_support import vtk_to_numpy
     except ImportError as e:
         raise Skip(f"cannot import vtk ({e})") from None
-    reader = vtk.vtkXMLUnstructuredGridReader()
+    reader = vtk_snapshot_reader(vtu)
     reader.SetFileName(vtu)
     reader.Update()
     grid = reader.GetOutput()
