@@ -3,17 +3,18 @@
 measured on this machine (docs/performance.md, "MPI ranks: measured, and
 modelled to 64 nodes"). Prints, for P nodes of one rank each, the time of a step
 split into its parts and the parallel efficiency, for the exchange as it is and
-with snapshots written in pieces (docs/parallel.md, What this is not yet).
+with checkpoints written in pieces (docs/parallel.md, What this is not yet).
 
-usage: bench/mpi_model.py [DES=2e6] [SNAPSHOT_EVERY=0]  (a VTK snapshot or a
-checkpoint every SNAPSHOT_EVERY steps, 0: none; each copies every DE to every
-rank and every interaction to rank 0; a series row copies nothing)
+usage: bench/mpi_model.py [DES=2e6] [COPY_EVERY=0]  (a checkpoint or a section
+every COPY_EVERY steps, 0: none; each copies every DE to every rank and every
+interaction to rank 0; a VTK snapshot, written in pieces, and a series row copy
+nothing)
 """
 import math
 import sys
 
 DES = float(sys.argv[1]) if len(sys.argv) > 1 else 2e6
-SNAPSHOT_EVERY = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+COPY_EVERY = int(sys.argv[2]) if len(sys.argv) > 2 else 0
 
 # Assumed: a node of 16 cores steps 2e7 DEs a second (this machine's 2 cores
 # step 5.3e6 on the 320k block); a network of 10 GB/s and 2 us a message.
@@ -50,17 +51,17 @@ BUILD_COLLECTIVES = 10
 # Assumed: each rank tests every other rank's cells against its own (a box,
 # then a binary search for the few inside it) at 2 ns a cell.
 CELL_TEST_S = 2e-9
-# A VTK snapshot or a checkpoint copies every DE (120 B) to every rank and every
+# A checkpoint or a section copies every DE (120 B) to every rank and every
 # interaction (84 B, 8.5 a DE) to rank 0, which writes it: rank 0 receives it all.
-SNAPSHOT_B = 120 + 84 * 8.5
+COPY_B = 120 + 84 * 8.5
 
 
 def step_parts(des, p, now):
     """Seconds of a step on each of P ranks: the divided computing, the list's
-    build, the border exchange, and the copies at a build and at a snapshot (a
+    build, the border exchange, and the copies at a build and at a checkpoint (a
     step's share of them). At a build (now and then): the ghost layer, the
     lists of cells and the collectives. now: every DE to every rank and (rank 0)
-    every interaction at a snapshot; then: snapshots written in pieces."""
+    every interaction at a checkpoint; then: checkpoints written in pieces."""
     m = des / p
     compute = des / NODE_RATE
     divided = compute * (1 - SEARCH_FRACTION - MERGE_FRACTION) / p
@@ -71,8 +72,8 @@ def step_parts(des, p, now):
         cells = des / DES_PER_CELL * (CELL_B * (p - 1) / p / BANDWIDTH + CELL_TEST_S)
         collectives = BUILD_COLLECTIVES * math.log2(p) * LATENCY + messages(p) * LATENCY
         build += (ghost + cells + collectives) / STEPS_PER_BUILD
-    snapshot = SNAPSHOT_B / SNAPSHOT_EVERY * des * (p - 1) / p / BANDWIDTH if SNAPSHOT_EVERY else 0.0
-    whole = snapshot if now else 0.0
+    copy = COPY_B / COPY_EVERY * des * (p - 1) / p / BANDWIDTH if COPY_EVERY else 0.0
+    whole = copy if now else 0.0
     return divided, build, border, whole
 
 
@@ -91,6 +92,6 @@ def table(title, des_of):
     print()
 
 
-print(f"a snapshot every {SNAPSHOT_EVERY} steps" if SNAPSHOT_EVERY else "no snapshots")
+print(f"a checkpoint every {COPY_EVERY} steps" if COPY_EVERY else "no checkpoints (VTK snapshots copy nothing)")
 table(f"strong scaling: {DES:.0f} DEs on P nodes", lambda p: DES)
 table(f"weak scaling: {DES / 16:.0f} DEs a node", lambda p: DES / 16 * p)
