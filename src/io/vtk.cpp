@@ -248,8 +248,12 @@ VtkLayout write_particles_vtu(const std::string& path, const Simulation& sim, co
     const auto c = static_cast<std::size_t>(f.components);
     fields.push_back({f.name, f.components, {f.values.begin() + c * begin, f.values.begin() + c * end}, f.type});
   }
-  const std::vector<Vec3> points(P.position.begin() + begin, P.position.begin() + end);
-  write_vtu(path, points, {}, fields, {});
+  if (begin == 0 && end == P.size()) {
+    write_vtu(path, P.position, {}, fields, {});  // every DE: the positions in place
+  } else {
+    const std::vector<Vec3> points(P.position.begin() + begin, P.position.begin() + end);
+    write_vtu(path, points, {}, fields, {});
+  }
   return {declarations(fields), {}, VtkType::Float64};
 }
 

@@ -232,6 +232,7 @@ void RunSession::sample() {
 void RunSession::snapshot() {
   ScopedPhase timer(sim_.timers, Phase::Output);
   const std::string stem = fmt::format("{:08d}", sim_.step_count);
+  const fs::path dir = fs::path(settings_.out_dir) / "vtk";
   std::string particles_file = "particles_" + stem + ".vtu", links_file = "links_" + stem + ".vtu";
   if (sim_.stepping_in_shares()) {
     write_snapshot_pieces(stem);
@@ -245,11 +246,9 @@ void RunSession::snapshot() {
     if (!settings_.write_files) return;  // another rank writes it
     std::vector<VtkField> extra;
     if (control_.particle_fields) extra = control_.particle_fields(sim_);
-    const fs::path dir = fs::path(settings_.out_dir) / "vtk";
     atomically(dir / particles_file, [&](const std::string& f) { write_particles_vtu(f, sim_, extra); });
     atomically(dir / links_file, [&](const std::string& f) { write_links_vtu(f, sim_); });
   }
-  const fs::path dir = fs::path(settings_.out_dir) / "vtk";
   record_.particle_snapshots.push_back({sim_.time, particles_file, 0});
   record_.link_snapshots.push_back({sim_.time, links_file, 0});
   atomically(dir / "particles.pvd", [&](const std::string& f) { write_pvd(f, record_.particle_snapshots); });

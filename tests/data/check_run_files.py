@@ -42,14 +42,15 @@ for pvd in ["particles.pvd", "links.pvd", "bodies.pvd"]:
     if not os.path.exists(path("vtk", pvd)):
         continue
     root = ET.parse(path("vtk", pvd)).getroot()
-    import vtk
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "tools"))
+    from demcrete_tools.readers import vtk_snapshot_reader
     for d in root.findall(".//DataSet"):
         f = path("vtk", d.get("file"))
         check(os.path.exists(f), f"{pvd} lists {d.get('file')}, which exists")
         if f.endswith(".pvtu"):  # a run on several MPI ranks: every piece it lists is there
             for piece in ET.parse(f).getroot().findall(".//Piece"):
                 check(os.path.exists(path("vtk", piece.get("Source"))), f"{d.get('file')} lists {piece.get('Source')}")
-        reader = vtk.vtkXMLPUnstructuredGridReader() if f.endswith(".pvtu") else vtk.vtkXMLUnstructuredGridReader()
+        reader = vtk_snapshot_reader(f)
         reader.SetFileName(f)
         reader.Update()
         check(reader.GetOutput().GetNumberOfPoints() > 0, f"{d.get('file')} reads with points")
