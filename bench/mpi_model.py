@@ -3,18 +3,20 @@
 measured on this machine (docs/performance.md, "MPI ranks: measured, and
 modelled to 64 nodes"). Prints, for P nodes of one rank each, the time of a step
 split into its parts and the parallel efficiency, for the exchange as it is and
-with checkpoints written in pieces (docs/parallel.md, What this is not yet).
+with the DEs held per share, so that a checkpoint's pieces hold them too
+(docs/parallel.md, What this is not yet).
 
-usage: bench/mpi_model.py [DES=2e6] [COPY_EVERY=0]  (a checkpoint or a section
-every COPY_EVERY steps, 0: none; each copies every DE to every rank and every
-interaction to rank 0; a VTK snapshot, written in pieces, and a series row copy
-nothing)
+usage: bench/mpi_model.py [DES=2e6] [CHECKPOINT_EVERY=0]  (a checkpoint every
+CHECKPOINT_EVERY steps, 0: none; each rank writes its interactions in its piece,
+and every DE is copied to every rank for rank 0's main file; a VTK snapshot,
+written in pieces, and a series row copy nothing; a section, a handful in an
+impact, copies the whole state to rank 0 and is left out)
 """
 import math
 import sys
 
 DES = float(sys.argv[1]) if len(sys.argv) > 1 else 2e6
-COPY_EVERY = int(sys.argv[2]) if len(sys.argv) > 2 else 0
+CHECKPOINT_EVERY = int(sys.argv[2]) if len(sys.argv) > 2 else 0
 
 # Assumed: a node of 16 cores steps 2e7 DEs a second (this machine's 2 cores
 # step 5.3e6 on the 320k block); a network of 10 GB/s and 2 us a message.
@@ -51,17 +53,22 @@ BUILD_COLLECTIVES = 10
 # Assumed: each rank tests every other rank's cells against its own (a box,
 # then a binary search for the few inside it) at 2 ns a cell.
 CELL_TEST_S = 2e-9
-# A checkpoint or a section copies every DE (120 B) to every rank and every
-# interaction (84 B, 8.5 a DE) to rank 0, which writes it: rank 0 receives it all.
-COPY_B = 120 + 84 * 8.5
+# A checkpoint copies every DE (120 B: position, velocity, spin, force, torque)
+# to every rank; each rank writes its own interactions in its piece (92 B each,
+# 8.5 a DE: docs/reliability.md) and rank 0 the DEs (140 B each) in the main
+# file. Assumed: each node writes 1 GB/s, the file system taking all nodes' at once.
+COPY_B = 120
+DE_FILE_B, INTERACTIONS_FILE_B = 140, 92 * 8.5
+WRITE_BANDWIDTH = 1e9    # B/s a node
 
 
 def step_parts(des, p, now):
     """Seconds of a step on each of P ranks: the divided computing, the list's
-    build, the border exchange, and the copies at a build and at a checkpoint (a
-    step's share of them). At a build (now and then): the ghost layer, the
-    lists of cells and the collectives. now: every DE to every rank and (rank 0)
-    every interaction at a checkpoint; then: checkpoints written in pieces."""
+    build, the border exchange, and the copies at a build and the writing at a
+    checkpoint (a step's share of them). At a build (now and then): the ghost
+    layer, the lists of cells and the collectives. now: every DE to every rank
+    at a checkpoint, each rank writing its interactions and rank 0 every DE;
+    then: the DEs held per share, each rank writing its own."""
     m = des / p
     compute = des / NODE_RATE
     divided = compute * (1 - SEARCH_FRACTION - MERGE_FRACTION) / p
@@ -72,26 +79,32 @@ def step_parts(des, p, now):
         cells = des / DES_PER_CELL * (CELL_B * (p - 1) / p / BANDWIDTH + CELL_TEST_S)
         collectives = BUILD_COLLECTIVES * math.log2(p) * LATENCY + messages(p) * LATENCY
         build += (ghost + cells + collectives) / STEPS_PER_BUILD
-    copy = COPY_B / COPY_EVERY * des * (p - 1) / p / BANDWIDTH if COPY_EVERY else 0.0
-    whole = copy if now else 0.0
-    return divided, build, border, whole
+    checkpoint = 0.0
+    if CHECKPOINT_EVERY:
+        if now:
+            copy = COPY_B * des * (p - 1) / p / BANDWIDTH
+            checkpoint = copy + (INTERACTIONS_FILE_B * m + DE_FILE_B * des) / WRITE_BANDWIDTH
+        else:
+            checkpoint = (INTERACTIONS_FILE_B + DE_FILE_B) * m / WRITE_BANDWIDTH
+        checkpoint /= CHECKPOINT_EVERY
+    return divided, build, border, checkpoint
 
 
 def table(title, des_of):
     print(title)
-    print(f"{'nodes':>5}  {'DEs a rank':>10}  {'computing':>9}  {'list':>7}  {'border':>7}  {'whole':>7}  "
+    print(f"{'nodes':>5}  {'DEs a rank':>10}  {'computing':>9}  {'list':>7}  {'border':>7}  {'ckpt':>7}  "
           f"{'now: step':>9}  {'eff.':>4}  {'then: step':>10}  {'eff.':>4}")
     for p in (1, 4, 16, 64):
         des = des_of(p)
         d, b, x, w = step_parts(des, p, True)
         now, then = d + b + x + w, sum(step_parts(des, p, False))
-        ideal = des / NODE_RATE / p
+        ideal = sum(step_parts(des, 1, True)) / p  # one node's step, checkpoints included, divided
         ms = lambda t: f"{t * 1e3:.2f} ms"
         print(f"{p:5d}  {des / p:10.0f}  {ms(d):>9}  {ms(b):>7}  {ms(x):>7}  {ms(w):>7}  "
               f"{ms(now):>9}  {ideal / now:4.0%}  {ms(then):>10}  {ideal / then:4.0%}")
     print()
 
 
-print(f"a checkpoint every {COPY_EVERY} steps" if COPY_EVERY else "no checkpoints (VTK snapshots copy nothing)")
+print(f"a checkpoint every {CHECKPOINT_EVERY} steps" if CHECKPOINT_EVERY else "no checkpoints (VTK snapshots copy nothing)")
 table(f"strong scaling: {DES:.0f} DEs on P nodes", lambda p: DES)
 table(f"weak scaling: {DES / 16:.0f} DEs a node", lambda p: DES / 16 * p)

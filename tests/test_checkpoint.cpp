@@ -65,32 +65,8 @@ std::string temporary_file(const std::string& name) {
   return (std::filesystem::temp_directory_path() / (name + "-" + std::to_string(getpid()) + ".h5")).string();
 }
 
-TEST(Checkpoint, ContinuesWithTheSameBits) {
-  Simulation a = impact_on_block();
-  for (int s = 0; s < 400; ++s) a.step();
-  ASSERT_FALSE(a.body_contacts.empty());
-  RunRecord record;
-  record.source.text = "[simulation]\nsteps = 3\n";
-  record.source.sets = {"simulation.name=x", "a.b=\"two\nlines\""};
-  record.scenario_state["maximum"] = {1.0, 2.5};
-  record.scenario_state["empty"] = {};
-  record.particle_snapshots = {{0.0, "particles_00000000.vtu", 0}, {1e-4, "particles_00000400.vtu", 0}};
-  record.series_rows = 41;
-  const std::string path = temporary_file("demcrete-checkpoint");
-  write_checkpoint(path, a, record);
-
-  Simulation b = impact_on_block();  // rebuilt from the same input, at t = 0
-  RunRecord back;
-  read_checkpoint(path, b, back);
-  std::filesystem::remove(path);
-  EXPECT_EQ(back.source.text, record.source.text);
-  EXPECT_EQ(back.source.sets, record.source.sets);
-  EXPECT_EQ(back.scenario_state, record.scenario_state);
-  ASSERT_EQ(back.particle_snapshots.size(), 2u);
-  EXPECT_EQ(back.particle_snapshots[1].file, "particles_00000400.vtu");
-  EXPECT_EQ(back.series_rows, 41);
-  EXPECT_EQ(back.step_count, 400);
-
+// Both step on 400 steps to the same bits, and the run did something worth checking.
+void expect_same_continuation(Simulation& a, Simulation& b) {
   for (int s = 0; s < 400; ++s) {
     a.step();
     b.step();
@@ -118,6 +94,90 @@ TEST(Checkpoint, ContinuesWithTheSameBits) {
   EXPECT_EQ(a.body_rebuild_count, b.body_rebuild_count);
   // The run did something worth checking: links broke or hardened, the missile slowed.
   EXPECT_LT(-a.bodies[0].velocity.z(), 80.0);
+}
+
+TEST(Checkpoint, ContinuesWithTheSameBits) {
+  Simulation a = impact_on_block();
+  for (int s = 0; s < 400; ++s) a.step();
+  ASSERT_FALSE(a.body_contacts.empty());
+  RunRecord record;
+  record.source.text = "[simulation]\nsteps = 3\n";
+  record.source.sets = {"simulation.name=x", "a.b=\"two\nlines\""};
+  record.scenario_state["maximum"] = {1.0, 2.5};
+  record.scenario_state["empty"] = {};
+  record.particle_snapshots = {{0.0, "particles_00000000.vtu", 0}, {1e-4, "particles_00000400.vtu", 0}};
+  record.series_rows = 41;
+  const std::string path = temporary_file("demcrete-checkpoint");
+  write_checkpoint(path, a, record);
+
+  Simulation b = impact_on_block();  // rebuilt from the same input, at t = 0
+  RunRecord back;
+  read_checkpoint(path, b, back);
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.source.text, record.source.text);
+  EXPECT_EQ(back.source.sets, record.source.sets);
+  EXPECT_EQ(back.scenario_state, record.scenario_state);
+  ASSERT_EQ(back.particle_snapshots.size(), 2u);
+  EXPECT_EQ(back.particle_snapshots[1].file, "particles_00000400.vtu");
+  EXPECT_EQ(back.series_rows, 41);
+  EXPECT_EQ(back.step_count, 400);
+
+  expect_same_continuation(a, b);
+}
+
+// A checkpoint in pieces (format 2, as several MPI ranks write it): the store in
+// three pieces of uneven length, one empty, read back whole to the same bits.
+TEST(Checkpoint, InPiecesContinuesWithTheSameBits) {
+  Simulation a = impact_on_block();
+  for (int s = 0; s < 400; ++s) a.step();
+  const std::filesystem::path folder = temporary_file("demcrete-checkpoint-pieces");
+  std::filesystem::create_directories(folder);
+  const std::size_t m = a.interactions.size();
+  const std::size_t cuts[4] = {0, m / 3, m / 3, m};
+  std::vector<CheckpointPiece> pieces;
+  for (int r = 0; r < 3; ++r)
+    pieces.push_back(write_checkpoint_piece((folder / checkpoint_piece_name(0, a.step_count, r, 3)).string(), a,
+                                            cuts[r], cuts[r + 1], r, 3));
+  EXPECT_EQ(pieces[1].rows, 0);
+  EXPECT_EQ(pieces[2].file, "checkpoint-0.step-400.rank-2-of-3.h5");
+  RunRecord record;
+  record.series_rows = 41;
+  const std::string path = (folder / checkpoint_name(0)).string();
+  write_checkpoint(path, a, record, pieces);
+
+  Simulation b = impact_on_block();
+  RunRecord back;
+  read_checkpoint(path, b, back);
+  EXPECT_EQ(back.series_rows, 41);
+  EXPECT_EQ(b.interactions.size(), m);
+  expect_same_continuation(a, b);
+
+  // A piece of another checkpoint in its place, or none: refused, naming the file.
+  Simulation c = impact_on_block();
+  std::filesystem::copy_file(folder / pieces[0].file, folder / pieces[2].file,
+                             std::filesystem::copy_options::overwrite_existing);
+  try {
+    read_checkpoint(path, c, back);
+    FAIL() << "a piece that is not the one listed was read";
+  } catch (const CheckpointError& e) {
+    EXPECT_EQ(e.file(), (folder / pieces[2].file).string()) << e.formatted();
+    EXPECT_NE(e.formatted().find("another checksum"), std::string::npos) << e.formatted();
+  }
+  std::filesystem::remove(folder / pieces[2].file);
+  try {
+    read_checkpoint(path, c, back);
+    FAIL() << "a checkpoint without its piece was read";
+  } catch (const CheckpointError& e) {
+    EXPECT_EQ(e.formatted(), "error: " + path + ": its piece " + pieces[2].file + " is missing from the folder");
+  }
+  // Once checkpoint 0 is replaced, the pieces of the one it replaced go; the others stay.
+  std::ofstream(folder / checkpoint_piece_name(0, 200, 0, 2)) << "old";
+  std::ofstream(folder / checkpoint_piece_name(1, 300, 0, 2)) << "the other checkpoint's";
+  remove_stale_checkpoint_pieces(folder.string(), 0, pieces);
+  EXPECT_FALSE(std::filesystem::exists(folder / checkpoint_piece_name(0, 200, 0, 2)));
+  EXPECT_TRUE(std::filesystem::exists(folder / checkpoint_piece_name(1, 300, 0, 2)));
+  EXPECT_TRUE(std::filesystem::exists(folder / pieces[0].file));
+  std::filesystem::remove_all(folder);
 }
 
 TEST(Checkpoint, RefusesWhatIsNotOne) {

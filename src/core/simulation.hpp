@@ -82,15 +82,17 @@ class Simulation {
   // only the interactions of its own DEs (as `first`) and those at its border,
   // and its DEs up to date; this copies every rank's DEs to every rank and every
   // rank's interactions to rank 0, so that rank 0 can read the whole state
-  // (sections, VTK, checkpoints, the end's outputs) until the next step, which
+  // (sections, the end's outputs; VTK and checkpoints before the first step,
+  // after it each rank writes its piece of them) until the next step, which
   // keeps its part again (the other ranks read their own part: what they write
   // goes to their private folder). Every rank must call it at the same point of
-  // the run (the run loop does before each snapshot and checkpoint). Nothing to
+  // the run (the run loop and the scenarios do before what reads it). Nothing to
   // do on one rank.
   void share_state();
   // The same for the DEs alone (positions, velocities, spins, forces and torques):
   // between samples a rank's copy of another rank's DE is up to date only if it
-  // reads it in the step. For a scenario that reads DEs after every step.
+  // reads it in the step. For a scenario that reads DEs after every step, and
+  // for the main file of a checkpoint in pieces (rank 0 writes every DE).
   void share_des();
   // The DEs this rank steps, and the interactions of which they are `first`
   // ([begin, end) of each): on several ranks the part of the state this rank

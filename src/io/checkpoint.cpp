@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
+#include <fmt/format.h>
+
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_hdf5.hpp"
 
@@ -30,22 +32,46 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kFormatName = "demcrete checkpoint";
+constexpr const char* kPieceFormatName = "demcrete checkpoint piece";
 
 using namespace checkpoint_hdf5;
 
+// The rows of a store a piece of the file covers. Writing: [begin, end) (end
+// npos: to the store's end). Reading: the rows read are put from `begin` on, the
+// store cut or grown to begin + the rows read (a piece after the earlier ones).
+struct Rows {
+  std::size_t begin = 0, end = std::string::npos;
+  template <class V>
+  std::size_t end_in(const V& v) const {
+    return std::min(end, v.size());
+  }
+};
+
+// An array of a store as it is, over `rows`.
+template <class Io, class Vector>
+void rows_of(Io& io, const std::string& name, Vector& v, Rows rows) {
+  if constexpr (Io::writing) {
+    io.values(name, v.data() + rows.begin, rows.end_in(v) - rows.begin);
+  } else {
+    v.resize(rows.begin);
+    io.append(name, v);
+  }
+}
+
 // One column of a struct array (the packed LinkHistory, walls, bodies, their
-// contacts): copied field by field through get/set.
+// contacts), over `rows`: copied field by field through get/set.
 template <class T, class Io, class Objects, class Get, class Set>
-void column(Io& io, const std::string& name, Objects& objects, Get get, Set set) {
+void column(Io& io, const std::string& name, Objects& objects, Get get, Set set, Rows rows = {}) {
   std::vector<T> v;
   if constexpr (Io::writing) {
-    v.reserve(objects.size());
-    for (const auto& o : objects) v.push_back(static_cast<T>(get(o)));
+    const std::size_t end = rows.end_in(objects);
+    v.reserve(end - rows.begin);
+    for (std::size_t k = rows.begin; k < end; ++k) v.push_back(static_cast<T>(get(objects[k])));
   }
   io.values(name, v);
   if constexpr (!Io::writing) {
-    objects.resize(v.size());
-    for (std::size_t k = 0; k < v.size(); ++k) set(objects[k], v[k]);
+    objects.resize(rows.begin + v.size());
+    for (std::size_t k = 0; k < v.size(); ++k) set(objects[rows.begin + k], v[k]);
   }
 }
 
@@ -55,7 +81,7 @@ void column(Io& io, const std::string& name, Objects& objects, Get get, Set set)
 // fields (the Vec3 of walls and bodies, in structs that are not packed) are
 // assigned.
 template <class T, class Io, class Objects, class Struct, class Field>
-void column(Io& io, const std::string& name, Objects& objects, Field Struct::*field) {
+void column(Io& io, const std::string& name, Objects& objects, Field Struct::*field, Rows rows = {}) {
   column<T>(
       io, name, objects,
       [field](const Struct& o) {
@@ -74,7 +100,41 @@ void column(Io& io, const std::string& name, Objects& objects, Field Struct::*fi
         } else {
           o.*field = value;
         }
-      });
+      },
+      rows);
+}
+
+// The list of a checkpoint's pieces, in its main file.
+template <class Io, class Pieces>
+void piece_list(Io& io, Pieces& pieces) {
+  std::string files;
+  std::vector<std::int64_t> rows;
+  std::vector<std::uint64_t> checksums;
+  if constexpr (Io::writing) {
+    for (const CheckpointPiece& p : pieces) {
+      files += p.file + "\n";
+      rows.push_back(p.rows);
+      checksums.push_back(p.checksum);
+    }
+  }
+  io.text("interaction_pieces/files", files);  // one name a line
+  io.values("interaction_pieces/rows", rows);
+  io.values("interaction_pieces/checksums", checksums);
+  if constexpr (!Io::writing) {
+    pieces.clear();
+    std::size_t start = 0;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const std::size_t end = files.find('\n', start);
+      if (end == std::string::npos) io.fail("damaged: interaction_pieces/files has fewer names than rows");
+      const std::string file = files.substr(start, end - start);
+      // A name in the folder, never a path elsewhere.
+      if (file.empty() || file.find('/') != std::string::npos || file.find("..") != std::string::npos || rows[k] < 0)
+        io.fail("damaged: interaction_pieces lists \"" + file + "\"");
+      pieces.push_back({file, rows[k], checksums[k]});
+      start = end + 1;
+    }
+    if (pieces.empty()) io.fail("damaged: interaction_pieces lists no piece");
+  }
 }
 
 template <class Io, class Ledger>
@@ -159,8 +219,10 @@ void visit_record(Io& io, Record& r) {
 
 // Friend of Simulation: the state the step reads, its private part included.
 struct CheckpointAccess {
-  template <class Io, class Sim>
-  static void visit(Io& io, Sim& sim) {
+  // Everything but the interactions when the file lists pieces (`pieces` not
+  // null: written from it, or read into it), which hold them.
+  template <class Io, class Sim, class Pieces>
+  static void visit(Io& io, Sim& sim, Pieces* pieces) {
     auto& P = sim.particles;
     io.values("particles/position", P.position);
     io.values("particles/velocity", P.velocity);
@@ -174,22 +236,8 @@ struct CheckpointAccess {
     io.values("particles/fixed", P.fixed);
     io.values("damping_region/region", sim.damping_region);
 
-    auto& S = sim.interactions;
-    io.values("interactions/first", S.first);
-    io.values("interactions/second", S.second);
-    // LinkHistory is packed: copied field by field.
-    column<double>(io, "interactions/d_init", S.history, &LinkHistory::d_init);
-    column<double>(io, "interactions/max_closure", S.history, &LinkHistory::max_closure);
-    column<double>(io, "interactions/max_opening", S.history, &LinkHistory::max_opening);
-    column<std::uint8_t>(io, "interactions/state", S.history, [](const LinkHistory& h) { return static_cast<std::uint8_t>(h.state); },
-                         [](LinkHistory& h, std::uint8_t v) { h.state = static_cast<LinkState>(v); });
-    column<std::uint8_t>(io, "interactions/flags", S.history, &LinkHistory::flags);
-    column<std::uint8_t>(io, "interactions/kind", S.history, [](const LinkHistory& h) { return static_cast<std::uint8_t>(h.kind); },
-                         [](LinkHistory& h, std::uint8_t v) { h.kind = static_cast<InteractionKind>(v); });
-    io.values("interactions/shear_force", S.shear_force);
-    io.values("interactions/moment", S.moment);
-    io.values("interactions/normal_force", S.normal_force);
-    io.values("apart_wake/level", sim.apart_wake_);
+    if (pieces) piece_list(io, *pieces);
+    else visit_interactions(io, sim, Rows{});
 
     auto& W = sim.walls;
     column<Vec3>(io, "walls/point", W, &Wall::point);
@@ -267,6 +315,45 @@ struct CheckpointAccess {
     ledger(io, "energy_half_step_ahead", sim.half_step_ahead_);
   }
 
+  // The interactions over `rows` (a checkpoint file holds them all, a piece a
+  // rank's own), and their wake levels (all awake when the step has none yet).
+  template <class Io, class Sim>
+  static void visit_interactions(Io& io, Sim& sim, Rows rows) {
+    auto& S = sim.interactions;
+    rows_of(io, "interactions/first", S.first, rows);
+    rows_of(io, "interactions/second", S.second, rows);
+    // LinkHistory is packed: copied field by field.
+    column<double>(io, "interactions/d_init", S.history, &LinkHistory::d_init, rows);
+    column<double>(io, "interactions/max_closure", S.history, &LinkHistory::max_closure, rows);
+    column<double>(io, "interactions/max_opening", S.history, &LinkHistory::max_opening, rows);
+    column<std::uint8_t>(
+        io, "interactions/state", S.history, [](const LinkHistory& h) { return static_cast<std::uint8_t>(h.state); },
+        [](LinkHistory& h, std::uint8_t v) { h.state = static_cast<LinkState>(v); }, rows);
+    column<std::uint8_t>(io, "interactions/flags", S.history, &LinkHistory::flags, rows);
+    column<std::uint8_t>(
+        io, "interactions/kind", S.history, [](const LinkHistory& h) { return static_cast<std::uint8_t>(h.kind); },
+        [](LinkHistory& h, std::uint8_t v) { h.kind = static_cast<InteractionKind>(v); }, rows);
+    rows_of(io, "interactions/shear_force", S.shear_force, rows);
+    rows_of(io, "interactions/moment", S.moment, rows);
+    rows_of(io, "interactions/normal_force", S.normal_force, rows);
+    if constexpr (Io::writing) {
+      if (sim.apart_wake_.size() == S.size()) {
+        rows_of(io, "apart_wake/level", sim.apart_wake_, rows);
+      } else {
+        const std::vector<std::uint8_t> awake(rows.end_in(S.first) - rows.begin, 0);
+        io.values("apart_wake/level", awake);
+      }
+    } else {
+      rows_of(io, "apart_wake/level", sim.apart_wake_, rows);
+    }
+  }
+
+  // The interactions of a checkpoint in pieces, read piece after piece.
+  static void clear_interactions(Simulation& sim) {
+    sim.interactions.for_each_array([](auto& v) { v.clear(); });
+    sim.apart_wake_.clear();
+  }
+
   // After reading: what the step derives from the state (the per-DE index of
   // the interactions), as the last neighbour build left it.
   static void finish_read(Simulation& sim) {
@@ -279,15 +366,40 @@ struct CheckpointAccess {
   }
 };
 
-void write_checkpoint(const std::string& path, const Simulation& sim, const RunRecord& record) {
+std::string checkpoint_piece_name(std::int64_t index, std::int64_t step, int rank, int ranks) {
+  return fmt::format("checkpoint-{}.step-{}.rank-{}-of-{}.h5", index % 2, step, rank, ranks);
+}
+
+CheckpointPiece write_checkpoint_piece(const std::string& path, const Simulation& sim, std::size_t begin,
+                                       std::size_t end, int rank, int ranks) {
+  silence_hdf5();
+  CheckpointPiece piece{fs::path(path).filename().string(), static_cast<std::int64_t>(end - begin), 0};
+  write_file_atomically(path, [&](const std::string& temporary) {
+    Writer w(temporary);
+    w.header_text("format", kPieceFormatName);
+    w.header_scalar("format_version", kCheckpointPiecesFormat);
+    w.header_text("demcrete_version", demcrete_version());
+    w.scalar("piece/step_count", sim.step_count);
+    w.scalar("piece/rank", static_cast<std::int64_t>(rank));
+    w.scalar("piece/ranks", static_cast<std::int64_t>(ranks));
+    CheckpointAccess::visit_interactions(w, sim, Rows{begin, end});
+    piece.checksum = w.checksum.hash;
+    w.header_scalar("checksum_fnv1a64", piece.checksum);
+    w.close();
+  }, Durability::Synced);
+  return piece;
+}
+
+void write_checkpoint(const std::string& path, const Simulation& sim, const RunRecord& record,
+                      const std::vector<CheckpointPiece>& pieces) {
   silence_hdf5();
   write_file_atomically(path, [&](const std::string& temporary) {
     {
       Writer w(temporary);
       w.header_text("format", kFormatName);
-      w.header_scalar("format_version", kCheckpointFormat);
+      w.header_scalar("format_version", pieces.empty() ? kCheckpointFormat : kCheckpointPiecesFormat);
       w.header_text("demcrete_version", demcrete_version());
-      CheckpointAccess::visit(w, sim);
+      CheckpointAccess::visit(w, sim, pieces.empty() ? nullptr : &pieces);
       visit_record(w, record);
       w.header_scalar("checksum_fnv1a64", w.checksum.hash);
       w.close();
@@ -295,22 +407,69 @@ void write_checkpoint(const std::string& path, const Simulation& sim, const RunR
   }, Durability::Synced);
 }
 
-void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record) {
-  Reader r(path);
-  if (r.header_text("format") != kFormatName) r.fail("not a demcrete checkpoint (no format attribute \"demcrete checkpoint\")");
-  std::int64_t format = 0;
-  if (!r.header_scalar("format_version", format) || format != kCheckpointFormat)
-    r.fail("checkpoint format " + std::to_string(format) + ", this demcrete reads format " +
-           std::to_string(kCheckpointFormat));
+namespace {
+
+// The header every file of a checkpoint carries: its format, the version that
+// wrote it, its checksum (returned).
+std::uint64_t check_header(Reader& r, const char* format_name, std::int64_t& format) {
+  if (r.header_text("format") != format_name)
+    r.fail(std::string("not a ") + format_name + " (no format attribute \"" + format_name + "\")");
+  if (!r.header_scalar("format_version", format) ||
+      (format != kCheckpointFormat && format != kCheckpointPiecesFormat))
+    r.fail("checkpoint format " + std::to_string(format) + ", this demcrete reads formats " +
+           std::to_string(kCheckpointFormat) + " and " + std::to_string(kCheckpointPiecesFormat));
   const std::string version = r.header_text("demcrete_version");
   if (version != demcrete_version())
     r.fail("written by demcrete " + version + ", this is demcrete " + demcrete_version() +
            "; restart it with the version that wrote it");
   std::uint64_t checksum = 0;
   if (!r.header_scalar("checksum_fnv1a64", checksum)) r.fail("damaged: no checksum attribute");
-  CheckpointAccess::visit(r, sim);
+  return checksum;
+}
+
+}  // namespace
+
+void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record) {
+  Reader r(path);
+  std::int64_t format = 0;
+  const std::uint64_t checksum = check_header(r, kFormatName, format);
+  std::vector<CheckpointPiece> pieces;
+  CheckpointAccess::visit(r, sim, format == kCheckpointPiecesFormat ? &pieces : nullptr);
   visit_record(r, record);
   if (r.checksum.hash != checksum) r.fail("damaged: the checksum of its data does not match the one it records");
+  if (!pieces.empty()) {
+    // The interactions, piece after piece in rank order, each the one this file lists.
+    CheckpointAccess::clear_interactions(sim);
+    const fs::path folder = fs::path(path).parent_path();
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const CheckpointPiece& listed = pieces[k];
+      const std::string file = (folder / listed.file).string();
+      std::error_code ec;
+      if (!fs::exists(file, ec)) r.fail("its piece " + listed.file + " is missing from the folder");
+      Reader p(file);
+      std::int64_t piece_format = 0;
+      if (check_header(p, kPieceFormatName, piece_format) != listed.checksum)
+        p.fail("not the piece " + fs::path(path).filename().string() + " lists (another checksum)");
+      if (piece_format != kCheckpointPiecesFormat) p.fail("damaged: a piece of format " + std::to_string(piece_format));
+      std::int64_t step = -1, rank = -1, ranks = -1;
+      p.scalar("piece/step_count", step);
+      p.scalar("piece/rank", rank);
+      p.scalar("piece/ranks", ranks);
+      if (step != sim.step_count || rank != static_cast<std::int64_t>(k) ||
+          ranks != static_cast<std::int64_t>(pieces.size()))
+        p.fail("damaged: it is piece " + std::to_string(rank) + " of " + std::to_string(ranks) + " at step " +
+               std::to_string(step) + ", not the piece " + std::to_string(k) + " of " + std::to_string(pieces.size()) +
+               " at step " + std::to_string(sim.step_count) + " that its checkpoint lists");
+      const std::size_t before = sim.interactions.size();
+      CheckpointAccess::visit_interactions(p, sim, Rows{before});
+      if (p.checksum.hash != listed.checksum)
+        p.fail("damaged: the checksum of its data does not match the one it records");
+      const std::size_t rows = sim.interactions.size() - before;
+      if (static_cast<std::int64_t>(rows) != listed.rows)
+        p.fail("damaged: it holds " + std::to_string(rows) + " interactions, its checkpoint lists " +
+               std::to_string(listed.rows));
+    }
+  }
   const std::size_t n = sim.particles.size();
   for (std::size_t k = 0; k < sim.interactions.size(); ++k)
     if (sim.interactions.first[k] >= sim.interactions.second[k] || sim.interactions.second[k] >= n)
@@ -320,6 +479,18 @@ void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record
   record.time = sim.time;
 }
 
+void remove_stale_checkpoint_pieces(const std::string& folder, std::int64_t index,
+                                    const std::vector<CheckpointPiece>& keep) {
+  const std::string prefix = "checkpoint-" + std::to_string(index % 2) + ".step-";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0 || entry.path().extension() != ".h5") continue;
+    if (std::none_of(keep.begin(), keep.end(), [&](const CheckpointPiece& p) { return p.file == name; }))
+      fs::remove(entry.path(), ec);  // (one left behind is only a file nothing reads)
+  }
+}
+
 RunRecord inspect_checkpoint(const std::string& path) {
   Simulation scratch;
   RunRecord record;
@@ -327,10 +498,11 @@ RunRecord inspect_checkpoint(const std::string& path) {
   return record;
 }
 
-std::string latest_checkpoint(const std::string& path) {
+std::string latest_checkpoint(const std::string& path, RunRecord* record) {
   std::error_code ec;
   if (fs::is_regular_file(path, ec)) {
-    inspect_checkpoint(path);
+    RunRecord r = inspect_checkpoint(path);
+    if (record) *record = std::move(r);
     return path;
   }
   if (!fs::is_directory(path, ec)) throw CheckpointError(path, "no such run folder or checkpoint file");
@@ -339,10 +511,11 @@ std::string latest_checkpoint(const std::string& path) {
   for (int k = 0; k < 2; ++k) {
     const std::string file = (fs::path(path) / checkpoint_name(k)).string();
     if (!fs::exists(file, ec)) continue;
-    const RunRecord r = inspect_checkpoint(file);
+    RunRecord r = inspect_checkpoint(file);
     if (r.step_count > best_step) {
       best_step = r.step_count;
       best = file;
+      if (record) *record = std::move(r);
     }
   }
   if (best.empty()) throw CheckpointError(path, "no checkpoint-0.h5 or checkpoint-1.h5 in this folder: nothing to restart from");

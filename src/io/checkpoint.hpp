@@ -14,8 +14,13 @@
 
 namespace demcrete {
 
-// The layout's number: written to every file, and a file with another is refused.
+// The layouts' numbers: written to every file, and a file with another is refused.
+// Format 1: one file holds the whole state. Format 2: the same but for the
+// interactions, which are in pieces, one file for each MPI rank (its own
+// interactions, written by it), that the main file lists in rank order with
+// their rows and checksums (docs/reliability.md).
 inline constexpr std::int64_t kCheckpointFormat = 1;
+inline constexpr std::int64_t kCheckpointPiecesFormat = 2;
 
 // A checkpoint that cannot be used: the file and what is wrong (main prints
 // "error: FILE: what is wrong" and exits 2).
@@ -55,22 +60,51 @@ struct RunRecord {
   std::map<std::string, std::vector<double>> scenario_state;
 };
 
+// One piece of a checkpoint (format 2), as its main file lists it.
+struct CheckpointPiece {
+  std::string file;            // its name, in the main file's folder
+  std::int64_t rows = 0;       // the interactions it holds
+  std::uint64_t checksum = 0;  // the checksum it records
+};
+
 // Writes the checkpoint whole to a temporary beside `path`, syncs it, renames it.
-void write_checkpoint(const std::string& path, const Simulation& sim, const RunRecord& record);
+// With `pieces` (format 2), the interactions are those of the pieces, in order,
+// written before and left out of this file.
+void write_checkpoint(const std::string& path, const Simulation& sim, const RunRecord& record,
+                      const std::vector<CheckpointPiece>& pieces = {});
+
+// A piece: the interactions [begin, end) of sim's store (a rank's own), at its
+// step, written as write_checkpoint writes (temporary, sync, rename) to `path`,
+// whose name is checkpoint_piece_name's.
+CheckpointPiece write_checkpoint_piece(const std::string& path, const Simulation& sim, std::size_t begin,
+                                       std::size_t end, int rank, int ranks);
+
+// "checkpoint-K.step-S.rank-R-of-N.h5", K alternating as checkpoint_name's: a
+// name of its own for each step and rank count, so that the pieces of a new
+// checkpoint never replace those the previous one of the same K lists (that
+// one stays whole until the new main file replaces it).
+std::string checkpoint_piece_name(std::int64_t index, std::int64_t step, int rank, int ranks);
+
+// Once checkpoint K's main file is replaced: removes the pieces of K in `folder`
+// that `keep` does not list (those of the checkpoint it replaced).
+void remove_stale_checkpoint_pieces(const std::string& folder, std::int64_t index,
+                                    const std::vector<CheckpointPiece>& keep);
 
 // Reads a checkpoint into `sim` (DEs, interactions, walls, bodies, their contacts,
-// energies, neighbour-list state, step and time) and `record`. `sim` must hold the
+// energies, neighbour-list state, step and time) and `record`, its pieces too
+// (format 2: the whole store, whatever the rank count that wrote it). `sim` must hold the
 // parameters of the scenario it came from (a rebuilt run): the file holds no
 // parameter. Throws CheckpointError when the file is not one of this version's
 // checkpoints or fails its checksum.
 void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record);
 
-// Checks a checkpoint whole (format, version, checksum) and returns its record.
+// Checks a checkpoint whole (format, version, checksums, its pieces) and returns its record.
 RunRecord inspect_checkpoint(const std::string& path);
 
 // The newest valid checkpoint-*.h5 in a run folder (or `path` itself if it names
-// a file). Throws CheckpointError when there is none or one of them is damaged.
-std::string latest_checkpoint(const std::string& path);
+// a file), and its record when `record` is given. Throws CheckpointError when
+// there is none or one of them is damaged.
+std::string latest_checkpoint(const std::string& path, RunRecord* record = nullptr);
 
 // "checkpoint-0.h5" or "checkpoint-1.h5": the two alternate.
 std::string checkpoint_name(std::int64_t index);

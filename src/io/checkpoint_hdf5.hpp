@@ -114,18 +114,23 @@ class Writer {
 
   template <class T>
   void values(const std::string& name, const std::vector<T>& v) {
+    values(name, v.data(), v.size());
+  }
+  // The rows [data, data + rows) as one dataset.
+  template <class T>
+  void values(const std::string& name, const T* data, std::size_t rows) {
     using S = typename Element<T>::Scalar;
     constexpr std::size_t cols = Element<T>::columns;
-    const hsize_t dims[2] = {static_cast<hsize_t>(v.size()), cols};
+    const hsize_t dims[2] = {static_cast<hsize_t>(rows), cols};
     Handle space(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), H5Sclose);
     Handle set(H5Dcreate2(file_.get(), ("/" + name).c_str(), native_type<S>(), space.get(), link_properties(),
                           H5P_DEFAULT, H5P_DEFAULT),
                H5Dclose);
     static const S none{};
-    const void* data = v.empty() ? static_cast<const void*>(&none) : static_cast<const void*>(v.data());
-    if (!set.valid() || H5Dwrite(set.get(), native_type<S>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+    const void* bytes = rows == 0 ? static_cast<const void*>(&none) : static_cast<const void*>(data);
+    if (!set.valid() || H5Dwrite(set.get(), native_type<S>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes) < 0)
       fail("cannot write " + name);
-    checksum.add_item(name, v.data(), v.size() * sizeof(T));
+    checksum.add_item(name, data, rows * sizeof(T));
   }
 
   template <class T>
@@ -204,6 +209,12 @@ class Reader {
 
   template <class T>
   void values(const std::string& name, std::vector<T>& v) {
+    v.clear();
+    append(name, v);
+  }
+  // The dataset's rows after those v holds already.
+  template <class T>
+  void append(const std::string& name, std::vector<T>& v) {
     using S = typename Element<T>::Scalar;
     constexpr std::size_t cols = Element<T>::columns;
     Handle set(H5Dopen2(file_.get(), ("/" + name).c_str(), H5P_DEFAULT), H5Dclose);
@@ -215,12 +226,13 @@ class Reader {
         (cols > 1 && dims[1] != cols))
       fail("damaged: dataset " + name + " has the wrong shape");
     check_rows(name, dims[0]);
-    v.resize(dims[0]);
+    const std::size_t base = v.size();
+    v.resize(base + dims[0]);
     static S none{};
-    void* data = v.empty() ? static_cast<void*>(&none) : static_cast<void*>(v.data());
+    void* data = dims[0] == 0 ? static_cast<void*>(&none) : static_cast<void*>(v.data() + base);
     if (H5Dread(set.get(), native_type<S>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
       fail("damaged: cannot read dataset " + name);
-    checksum.add_item(name, v.data(), v.size() * sizeof(T));
+    checksum.add_item(name, v.data() + base, dims[0] * sizeof(T));
   }
 
   template <class T>

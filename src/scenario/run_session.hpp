@@ -52,6 +52,9 @@ class RunSession {
   // and on rank 0 the .pvtu files listing every rank's.
   void write_snapshot_pieces(const std::string& stem);
   void checkpoint();
+  // On several ranks stepping their shares: each rank writes its piece of the
+  // checkpoint; returns them all (on every rank).
+  std::vector<CheckpointPiece> write_checkpoint_pieces(std::int64_t index);
   void stop_if_diverged();
 
   class Progress;

@@ -1,9 +1,9 @@
 # One run on 1, 2 and 3 MPI ranks, 1 and 2 threads each (and 4 ranks for the
 # block), gives the same bits (final.csv, series.csv): a bonded block, the
 # uniaxial test and 0.5 ms of the reference impact (also with the shares moved
-# at every other build of the list). A run stopped on 2 ranks restarts on 1 and
-# on 3 to the same bits (the block; the reference impact on 3, through its builds);
-# a divergence one rank finds stops every rank with one rank's line; a refused
+# at every other build of the list). A run stopped on 2 ranks, its checkpoints in
+# pieces, restarts on 1 and on 3 to the same bits (the block; the reference impact
+# on 3, through its builds); a divergence one rank finds stops every rank with one rank's line; a refused
 # folder stops every rank with exit 2 (docs/parallel.md).
 source "$(dirname "$0")/common.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
@@ -117,10 +117,20 @@ long_args=("$WORK/block.toml" --set simulation.steps=3000 --set simulation.check
 "$DEMCRETE" run "${long_args[@]}" --out "$WORK/whole" --threads 1 --quiet --set simulation.vtk_every=-1
 stop_on_2_ranks "$WORK/stopped" "$WORK/whole/series.csv" "${long_args[@]}"
 cp -r "$WORK/stopped" "$WORK/stopped-3"
+# Its checkpoints are in pieces: each rank's own interactions in a file of its own,
+# listed by the main file.
+ls "$WORK/stopped"/checkpoint-?.step-*.rank-1-of-2.h5 > /dev/null || fail "no checkpoint piece of rank 1"
+/usr/bin/python3 "$SRC/tests/data/check_run_files.py" "$WORK/stopped" 13500 || fail "a file of the run stopped on 2 ranks"
 "$DEMCRETE" run --restart "$WORK/stopped" --threads 1 --quiet || fail "restart on 1 rank"
 mpirun -np 3 "$DEMCRETE" run --restart "$WORK/stopped-3" --threads 1 --quiet || fail "restart on 3 ranks"
 same_as "$WORK/whole" "$WORK/stopped" "stopped on 2 ranks, continued on 1"
 same_as "$WORK/whole" "$WORK/stopped-3" "stopped on 2 ranks, continued on 3"
+# The checkpoints written since are one file on 1 rank, 3 pieces on 3; the pieces they replaced are gone.
+[ -z "$(find "$WORK/stopped" -name 'checkpoint-?.step-*')" ] || fail "continued on 1 rank: pieces left"
+[ -z "$(find "$WORK/stopped-3" -name 'checkpoint-?.step-*-of-2.h5')" ] || fail "continued on 3 ranks: 2 ranks' pieces left"
+for d in stopped stopped-3; do
+  /usr/bin/python3 "$SRC/tests/data/check_run_files.py" "$WORK/$d" 13500 || fail "a file of $d, continued"
+done
 # The same for the reference impact, whose list is built every few tens of steps:
 # on 3 ranks the builds after the restart start from the whole state the
 # checkpoint holds and move the shares (DEMCRETE_TEST_MOVE_SHARES).

@@ -3,7 +3,8 @@
 stopped (SIGKILL included): summary.json, final.csv, series.csv (every row
 complete), the .pvd indexes and each snapshot they list (with VTK's own reader; a
 .pvtu of a run on several MPI ranks with every piece it lists),
-damage.csv and the sections, and the checkpoints (with HDF5's, h5py, when installed).
+damage.csv and the sections, and the checkpoints (with HDF5's, h5py, when installed;
+a checkpoint of several ranks with every piece it lists, and no other piece).
 Hidden ".NAME.tmp" temporaries are not outputs and are left out.
 usage: check_run_files.py OUT_DIR N_DES"""
 import csv, json, os, sys
@@ -59,6 +60,7 @@ try:
 except ImportError:
     h5py = None
     print("check_run_files: h5py is missing (Debian python3-h5py): the checkpoints are not read back here")
+listed = set()
 for k in range(2):
     f = path(f"checkpoint-{k}.h5")
     if h5py is None or not os.path.exists(f):
@@ -67,6 +69,23 @@ for k in range(2):
         check(h.attrs["format"] == b"demcrete checkpoint", f"{f}: format attribute")
         check(h["particles/position"].shape == (n, 3), f"{f}: particles/position is N x 3")
         h.visititems(lambda name, item: item[()] if isinstance(item, h5py.Dataset) else None)
+        if h.attrs["format_version"] == 2:  # written on several MPI ranks: its pieces, one a rank
+            files = h["interaction_pieces/files"][()].decode().split()
+            rows = h["interaction_pieces/rows"][()]
+            check(len(files) == len(rows) > 0, f"{f}: lists its pieces and their rows")
+            for r, (piece, count) in enumerate(zip(files, rows)):
+                listed.add(piece)
+                with h5py.File(path(piece), "r") as p:
+                    check(p.attrs["format"] == b"demcrete checkpoint piece", f"{piece}: format attribute")
+                    check(p["piece"].attrs["rank"] == r, f"{piece}: is the piece of rank {r}")
+                    check(p["interactions/first"].shape == (count,), f"{piece}: holds the {count} rows {f} lists")
+# The pieces in the folder are those the checkpoints list (those they replaced
+# are removed) once the run has ended (summary.json): a killed run may leave the
+# pieces of a checkpoint whose main file it had not written yet.
+if h5py is not None and os.path.exists(path("summary.json")):
+    for name in os.listdir(out):
+        if name.startswith("checkpoint-") and name.count(".") > 1:
+            check(name in listed, f"{name}: a checkpoint piece that no checkpoint lists")
 
 if failures:
     print("FAIL:", "; ".join(failures))
