@@ -12,6 +12,8 @@
 #include <cstring>
 #include <filesystem>
 #include <optional>
+#include <tuple>
+#include <utility>
 
 #include "commands.hpp"
 #include "core/comm.hpp"
@@ -64,6 +66,45 @@ ScenarioSource scenario_source(const RunOptions& o) {
   return source;
 }
 
+// The checkpoint a restart continues from (the newest whole one) and the
+// scenario it came from. On several ranks rank 0 alone finds and checks it
+// (both checkpoints read whole) and sends the others its path and source, or
+// what was wrong, which every rank then stops with: each other rank reads only
+// the one checkpoint it continues from.
+std::pair<std::string, ScenarioSource> newest_checkpoint(const std::string& restart) {
+  std::string checkpoint, failure_file, failure;
+  RunRecord record;
+  if (comm::rank() == 0) {
+    try {
+      checkpoint = latest_checkpoint(restart, &record);
+    } catch (const CheckpointError& e) {
+      failure_file = e.file();
+      failure = e.what();
+    } catch (const std::exception& e) {  // (the folder unreadable: every rank stops alike)
+      failure_file = restart;
+      failure = e.what();
+    }
+  }
+  if (comm::ranks() > 1) {
+    failure = comm::text_of_rank0(failure);
+    failure_file = comm::text_of_rank0(failure_file);
+  }
+  if (!failure.empty()) throw CheckpointError(failure_file, failure);
+  ScenarioSource& source = record.source;
+  if (comm::ranks() > 1) {
+    checkpoint = comm::text_of_rank0(checkpoint);
+    for (std::string* text : {&source.text, &source.file, &source.directory, &source.default_name})
+      *text = comm::text_of_rank0(*text);
+    std::string sets;
+    for (const std::string& set : source.sets) sets += set + '\0';
+    sets = comm::text_of_rank0(sets);
+    source.sets.clear();
+    for (std::size_t start = 0, end; (end = sets.find('\0', start)) != std::string::npos; start = end + 1)
+      source.sets.push_back(sets.substr(start, end - start));
+  }
+  return {checkpoint, source};
+}
+
 // Threads a rank takes by default: the cores shared out among the ranks on this
 // machine (Open MPI says how many; else all ranks are taken to share it).
 int default_threads_per_rank() {
@@ -84,10 +125,7 @@ int run(const RunOptions& o) {
                                        "give no scenario, --out or --set with it");
     std::string checkpoint;
     ScenarioSource source;
-    if (restart) {
-      checkpoint = latest_checkpoint(o.restart);
-      source = inspect_checkpoint(checkpoint).source;
-    }
+    if (restart) std::tie(checkpoint, source) = newest_checkpoint(o.restart);
     const Scenario scenario =
         restart ? load_scenario_source(source.text, source.file, source.directory, source.default_name, source.sets)
         : o.scenario.empty() ? load_scenario_text(default_scenario_toml(), default_scenario_label(), ".", o.sets)

@@ -60,8 +60,9 @@ class SimulationHandle {
   // continued in its own folder from the checkpoint's state: the same bits as a
   // run never stopped (`demcrete run --restart`).
   static std::unique_ptr<SimulationHandle> from_checkpoint(const std::string& path, std::optional<int> threads) {
-    const std::string checkpoint = latest_checkpoint(path);
-    const ScenarioSource source = inspect_checkpoint(checkpoint).source;
+    RunRecord record;
+    const std::string checkpoint = latest_checkpoint(path, &record);
+    const ScenarioSource& source = record.source;
     ScenarioHandle scenario{
         load_scenario_source(source.text, source.file, source.directory, source.default_name, source.sets), source};
     const fs::path parent = fs::path(checkpoint).parent_path();

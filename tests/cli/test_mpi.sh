@@ -131,6 +131,13 @@ same_as "$WORK/whole" "$WORK/stopped-3" "stopped on 2 ranks, continued on 3"
 for d in stopped stopped-3; do
   /usr/bin/python3 "$SRC/tests/data/check_run_files.py" "$WORK/$d" 13500 || fail "a file of $d, continued"
 done
+# A restart on 2 ranks with nothing to restart from: rank 0's line, exit 2 on every rank.
+mkdir -p "$WORK/no-checkpoint"
+status=0
+mpirun -np 2 "$DEMCRETE" run --restart "$WORK/no-checkpoint" --quiet 2> "$WORK/err.txt" || status=$?
+[ "$status" -eq 2 ] || fail "a restart without a checkpoint on 2 ranks: exit $status, not 2"
+head -1 "$WORK/err.txt" | grep -q "^error: $WORK/no-checkpoint: no checkpoint-0.h5 or checkpoint-1.h5" ||
+  fail "a restart without a checkpoint on 2 ranks: $(head -1 "$WORK/err.txt")"
 # The same for the reference impact, whose list is built every few tens of steps:
 # on 3 ranks the builds after the restart start from the whole state the
 # checkpoint holds and move the shares (DEMCRETE_TEST_MOVE_SHARES).
