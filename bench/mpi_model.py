@@ -2,15 +2,14 @@
 """Strong and weak scaling of one run over MPI ranks, modelled from the figures
 measured on this machine (docs/performance.md, "MPI ranks: measured, and
 modelled to 64 nodes"). Prints, for P nodes of one rank each, the time of a step
-split into its parts and the parallel efficiency, for the exchange as it is and
-with the DEs held per share, so that a checkpoint's pieces hold them too
-(docs/parallel.md, What this is not yet).
+split into its parts and the parallel efficiency, for the exchange as it is and,
+for comparison, with the checkpoints gathered on rank 0 and written by it.
 
 usage: bench/mpi_model.py [DES=2e6] [CHECKPOINT_EVERY=0]  (a checkpoint every
-CHECKPOINT_EVERY steps, 0: none; each rank writes its interactions in its piece,
-and every DE is copied to every rank for rank 0's main file; a VTK snapshot,
-written in pieces, and a series row copy nothing; a section, a handful in an
-impact, copies the whole state to rank 0 and is left out)
+CHECKPOINT_EVERY steps, 0: none; each rank writes its own DEs and interactions
+in its piece, nothing copied; a VTK snapshot, written in pieces, and a series
+row copy nothing; a section, a handful in an impact, copies the whole state to
+rank 0 and is left out)
 """
 import math
 import sys
@@ -53,22 +52,22 @@ BUILD_COLLECTIVES = 10
 # Assumed: each rank tests every other rank's cells against its own (a box,
 # then a binary search for the few inside it) at 2 ns a cell.
 CELL_TEST_S = 2e-9
-# A checkpoint copies every DE (120 B: position, velocity, spin, force, torque)
-# to every rank; each rank writes its own interactions in its piece (92 B each,
-# 8.5 a DE: docs/reliability.md) and rank 0 the DEs (140 B each) in the main
-# file. Assumed: each node writes 1 GB/s, the file system taking all nodes' at once.
-COPY_B = 120
+# A checkpoint: each rank writes its own DEs (140 B each) and interactions (92 B
+# each, 8.5 a DE: docs/reliability.md) in its piece. Gathered instead: every DE
+# (120 B: position, velocity, spin, force, torque) copied to every rank, every
+# interaction (84 B) to rank 0, which writes them all. Assumed: each node writes
+# 1 GB/s, the file system taking all nodes' at once.
+DE_COPY_B, INTERACTION_COPY_B = 120, 84 * 8.5
 DE_FILE_B, INTERACTIONS_FILE_B = 140, 92 * 8.5
 WRITE_BANDWIDTH = 1e9    # B/s a node
 
 
-def step_parts(des, p, now):
+def step_parts(des, p, gathered):
     """Seconds of a step on each of P ranks: the divided computing, the list's
     build, the border exchange, and the copies at a build and the writing at a
-    checkpoint (a step's share of them). At a build (now and then): the ghost
-    layer, the lists of cells and the collectives. now: every DE to every rank
-    at a checkpoint, each rank writing its interactions and rank 0 every DE;
-    then: the DEs held per share, each rank writing its own."""
+    checkpoint (a step's share of them). At a build: the ghost layer, the lists
+    of cells and the collectives. A checkpoint: each rank writing its piece, or,
+    gathered, copied whole to rank 0 and written by it."""
     m = des / p
     compute = des / NODE_RATE
     divided = compute * (1 - SEARCH_FRACTION - MERGE_FRACTION) / p
@@ -81,9 +80,9 @@ def step_parts(des, p, now):
         build += (ghost + cells + collectives) / STEPS_PER_BUILD
     checkpoint = 0.0
     if CHECKPOINT_EVERY:
-        if now:
-            copy = COPY_B * des * (p - 1) / p / BANDWIDTH
-            checkpoint = copy + (INTERACTIONS_FILE_B * m + DE_FILE_B * des) / WRITE_BANDWIDTH
+        if gathered:
+            copy = (DE_COPY_B + INTERACTION_COPY_B) * des * (p - 1) / p / BANDWIDTH
+            checkpoint = copy + (INTERACTIONS_FILE_B + DE_FILE_B) * des / WRITE_BANDWIDTH
         else:
             checkpoint = (INTERACTIONS_FILE_B + DE_FILE_B) * m / WRITE_BANDWIDTH
         checkpoint /= CHECKPOINT_EVERY
@@ -93,15 +92,15 @@ def step_parts(des, p, now):
 def table(title, des_of):
     print(title)
     print(f"{'nodes':>5}  {'DEs a rank':>10}  {'computing':>9}  {'list':>7}  {'border':>7}  {'ckpt':>7}  "
-          f"{'now: step':>9}  {'eff.':>4}  {'then: step':>10}  {'eff.':>4}")
+          f"{'step':>9}  {'eff.':>4}  {'gathered: step':>14}  {'eff.':>4}")
     for p in (1, 4, 16, 64):
         des = des_of(p)
-        d, b, x, w = step_parts(des, p, True)
-        now, then = d + b + x + w, sum(step_parts(des, p, False))
-        ideal = sum(step_parts(des, 1, True)) / p  # one node's step, checkpoints included, divided
+        d, b, x, w = step_parts(des, p, False)
+        step, gathered = d + b + x + w, sum(step_parts(des, p, True))
+        ideal = sum(step_parts(des, 1, False)) / p  # one node's step, checkpoints included, divided
         ms = lambda t: f"{t * 1e3:.2f} ms"
         print(f"{p:5d}  {des / p:10.0f}  {ms(d):>9}  {ms(b):>7}  {ms(x):>7}  {ms(w):>7}  "
-              f"{ms(now):>9}  {ideal / now:4.0%}  {ms(then):>10}  {ideal / then:4.0%}")
+              f"{ms(step):>9}  {ideal / step:4.0%}  {ms(gathered):>14}  {ideal / gathered:4.0%}")
     print()
 
 

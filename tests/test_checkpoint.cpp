@@ -125,31 +125,46 @@ TEST(Checkpoint, ContinuesWithTheSameBits) {
   expect_same_continuation(a, b);
 }
 
-// A checkpoint in pieces (format 2, as several MPI ranks write it): the store in
-// three pieces of uneven length, one empty, read back whole to the same bits.
+// A checkpoint in pieces (format 2, as several MPI ranks write it): the DEs and
+// the store in three pieces of uneven length, one empty, read back whole to the
+// same bits.
 TEST(Checkpoint, InPiecesContinuesWithTheSameBits) {
   Simulation a = impact_on_block();
   for (int s = 0; s < 400; ++s) a.step();
   const std::filesystem::path folder = temporary_file("demcrete-checkpoint-pieces");
   std::filesystem::create_directories(folder);
-  const std::size_t m = a.interactions.size();
-  const std::size_t cuts[4] = {0, m / 3, m / 3, m};
+  const std::size_t n = a.particles.size(), m = a.interactions.size();
+  const std::size_t de_cuts[4] = {0, n / 2, n / 2, n}, cuts[4] = {0, m / 3, m / 3, m};
   std::vector<CheckpointPiece> pieces;
   for (int r = 0; r < 3; ++r)
     pieces.push_back(write_checkpoint_piece((folder / checkpoint_piece_name(0, a.step_count, r, 3)).string(), a,
-                                            cuts[r], cuts[r + 1], r, 3));
-  EXPECT_EQ(pieces[1].rows, 0);
+                                            {de_cuts[r], de_cuts[r + 1]}, {cuts[r], cuts[r + 1]}, r, 3));
+  EXPECT_EQ(pieces[1].des, 0);
+  EXPECT_EQ(pieces[1].interactions, 0);
   EXPECT_EQ(pieces[2].file, "checkpoint-0.step-400.rank-2-of-3.h5");
   RunRecord record;
   record.series_rows = 41;
   const std::string path = (folder / checkpoint_name(0)).string();
   write_checkpoint(path, a, record, pieces);
 
+  // A run killed while writing the next checkpoint 0 has written its pieces (of
+  // another step, so under other names) but not its main file: this one is whole.
+  {
+    Simulation later = impact_on_block();
+    for (int s = 0; s < 410; ++s) later.step();
+    const std::size_t later_m = later.interactions.size();
+    for (std::size_t r = 0; r < 2; ++r)
+      write_checkpoint_piece((folder / checkpoint_piece_name(0, later.step_count, int(r), 2)).string(), later,
+                             {r * n / 2, (r + 1) * n / 2}, {r * later_m / 2, (r + 1) * later_m / 2}, int(r), 2);
+  }
   Simulation b = impact_on_block();
   RunRecord back;
   read_checkpoint(path, b, back);
   EXPECT_EQ(back.series_rows, 41);
+  EXPECT_EQ(back.step_count, 400);
+  EXPECT_EQ(b.particles.size(), n);
   EXPECT_EQ(b.interactions.size(), m);
+  EXPECT_EQ(b.damping_region, a.damping_region);
   expect_same_continuation(a, b);
 
   // A piece of another checkpoint in its place, or none: refused, naming the file.
@@ -170,11 +185,13 @@ TEST(Checkpoint, InPiecesContinuesWithTheSameBits) {
   } catch (const CheckpointError& e) {
     EXPECT_EQ(e.formatted(), "error: " + path + ": its piece " + pieces[2].file + " is missing from the folder");
   }
-  // Once checkpoint 0 is replaced, the pieces of the one it replaced go; the others stay.
+  // Once checkpoint 0 is replaced, the pieces of the one it replaced (and those a
+  // killed run left) go; the others stay.
   std::ofstream(folder / checkpoint_piece_name(0, 200, 0, 2)) << "old";
   std::ofstream(folder / checkpoint_piece_name(1, 300, 0, 2)) << "the other checkpoint's";
   remove_stale_checkpoint_pieces(folder.string(), 0, pieces);
   EXPECT_FALSE(std::filesystem::exists(folder / checkpoint_piece_name(0, 200, 0, 2)));
+  EXPECT_FALSE(std::filesystem::exists(folder / checkpoint_piece_name(0, 410, 1, 2)));
   EXPECT_TRUE(std::filesystem::exists(folder / checkpoint_piece_name(1, 300, 0, 2)));
   EXPECT_TRUE(std::filesystem::exists(folder / pieces[0].file));
   std::filesystem::remove_all(folder);

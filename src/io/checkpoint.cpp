@@ -51,7 +51,8 @@ struct Rows {
 template <class Io, class Vector>
 void rows_of(Io& io, const std::string& name, Vector& v, Rows rows) {
   if constexpr (Io::writing) {
-    io.values(name, v.data() + rows.begin, rows.end_in(v) - rows.begin);
+    const std::size_t end = std::max(rows.begin, rows.end_in(v));
+    io.values(name, v.data() + std::min(rows.begin, v.size()), end - rows.begin);
   } else {
     v.resize(rows.begin);
     io.append(name, v);
@@ -64,7 +65,7 @@ template <class T, class Io, class Objects, class Get, class Set>
 void column(Io& io, const std::string& name, Objects& objects, Get get, Set set, Rows rows = {}) {
   std::vector<T> v;
   if constexpr (Io::writing) {
-    const std::size_t end = rows.end_in(objects);
+    const std::size_t end = std::max(rows.begin, rows.end_in(objects));
     v.reserve(end - rows.begin);
     for (std::size_t k = rows.begin; k < end; ++k) v.push_back(static_cast<T>(get(objects[k])));
   }
@@ -108,32 +109,35 @@ void column(Io& io, const std::string& name, Objects& objects, Field Struct::*fi
 template <class Io, class Pieces>
 void piece_list(Io& io, Pieces& pieces) {
   std::string files;
-  std::vector<std::int64_t> rows;
+  std::vector<std::int64_t> des, interactions;
   std::vector<std::uint64_t> checksums;
   if constexpr (Io::writing) {
     for (const CheckpointPiece& p : pieces) {
       files += p.file + "\n";
-      rows.push_back(p.rows);
+      des.push_back(p.des);
+      interactions.push_back(p.interactions);
       checksums.push_back(p.checksum);
     }
   }
-  io.text("interaction_pieces/files", files);  // one name a line
-  io.values("interaction_pieces/rows", rows);
-  io.values("interaction_pieces/checksums", checksums);
+  io.text("pieces/files", files);  // one name a line
+  io.values("pieces/des", des);
+  io.values("pieces/interactions", interactions);
+  io.values("pieces/checksums", checksums);
   if constexpr (!Io::writing) {
     pieces.clear();
     std::size_t start = 0;
-    for (std::size_t k = 0; k < rows.size(); ++k) {
+    for (std::size_t k = 0; k < des.size(); ++k) {
       const std::size_t end = files.find('\n', start);
-      if (end == std::string::npos) io.fail("damaged: interaction_pieces/files has fewer names than rows");
+      if (end == std::string::npos) io.fail("damaged: pieces/files has fewer names than pieces/des");
       const std::string file = files.substr(start, end - start);
       // A name in the folder, never a path elsewhere.
-      if (file.empty() || file.find('/') != std::string::npos || file.find("..") != std::string::npos || rows[k] < 0)
-        io.fail("damaged: interaction_pieces lists \"" + file + "\"");
-      pieces.push_back({file, rows[k], checksums[k]});
+      if (file.empty() || file.find('/') != std::string::npos || file.find("..") != std::string::npos || des[k] < 0 ||
+          interactions[k] < 0)
+        io.fail("damaged: pieces lists \"" + file + "\"");
+      pieces.push_back({file, des[k], interactions[k], checksums[k]});
       start = end + 1;
     }
-    if (pieces.empty()) io.fail("damaged: interaction_pieces lists no piece");
+    if (pieces.empty()) io.fail("damaged: pieces lists no piece");
   }
 }
 
@@ -219,25 +223,17 @@ void visit_record(Io& io, Record& r) {
 
 // Friend of Simulation: the state the step reads, its private part included.
 struct CheckpointAccess {
-  // Everything but the interactions when the file lists pieces (`pieces` not
-  // null: written from it, or read into it), which hold them.
+  // The whole state, or, when the file lists pieces (`pieces` not null: written
+  // from it, or read into it), all but the DEs and the interactions, which the
+  // pieces hold.
   template <class Io, class Sim, class Pieces>
   static void visit(Io& io, Sim& sim, Pieces* pieces) {
-    auto& P = sim.particles;
-    io.values("particles/position", P.position);
-    io.values("particles/velocity", P.velocity);
-    io.values("particles/angular_velocity", P.angular_velocity);
-    io.values("particles/force", P.force);
-    io.values("particles/torque", P.torque);
-    io.values("particles/radius", P.radius);
-    io.values("particles/mass", P.mass);
-    column<std::uint8_t>(io, "particles/material", P.material, [](Material m) { return static_cast<std::uint8_t>(m); },
-                         [](Material& m, std::uint8_t v) { m = static_cast<Material>(v); });
-    io.values("particles/fixed", P.fixed);
-    io.values("damping_region/region", sim.damping_region);
-
-    if (pieces) piece_list(io, *pieces);
-    else visit_interactions(io, sim, Rows{});
+    if (pieces) {
+      piece_list(io, *pieces);
+    } else {
+      visit_des(io, sim, Rows{});
+      visit_interactions(io, sim, Rows{});
+    }
 
     auto& W = sim.walls;
     column<Vec3>(io, "walls/point", W, &Wall::point);
@@ -315,6 +311,35 @@ struct CheckpointAccess {
     ledger(io, "energy_half_step_ahead", sim.half_step_ahead_);
   }
 
+  // The DEs over `rows` (a checkpoint file holds them all, a piece a rank's own),
+  // with their damping regions (none: all in region 0).
+  template <class Io, class Sim>
+  static void visit_des(Io& io, Sim& sim, Rows rows) {
+    auto& P = sim.particles;
+    rows_of(io, "particles/position", P.position, rows);
+    rows_of(io, "particles/velocity", P.velocity, rows);
+    rows_of(io, "particles/angular_velocity", P.angular_velocity, rows);
+    rows_of(io, "particles/force", P.force, rows);
+    rows_of(io, "particles/torque", P.torque, rows);
+    rows_of(io, "particles/radius", P.radius, rows);
+    rows_of(io, "particles/mass", P.mass, rows);
+    column<std::uint8_t>(
+        io, "particles/material", P.material, [](Material m) { return static_cast<std::uint8_t>(m); },
+        [](Material& m, std::uint8_t v) { m = static_cast<Material>(v); }, rows);
+    rows_of(io, "particles/fixed", P.fixed, rows);
+    if constexpr (Io::writing) {
+      rows_of(io, "damping_region/region", sim.damping_region, sim.damping_region.empty() ? Rows{0, 0} : rows);
+    } else {
+      std::vector<std::uint8_t> region;
+      io.values("damping_region/region", region);
+      if (rows.begin == 0) sim.damping_region.clear();
+      if (!region.empty()) {
+        if (sim.damping_region.size() != rows.begin) io.fail("damaged: damping_region/region of some DEs only");
+        sim.damping_region.insert(sim.damping_region.end(), region.begin(), region.end());
+      }
+    }
+  }
+
   // The interactions over `rows` (a checkpoint file holds them all, a piece a
   // rank's own), and their wake levels (all awake when the step has none yet).
   template <class Io, class Sim>
@@ -348,12 +373,6 @@ struct CheckpointAccess {
     }
   }
 
-  // The interactions of a checkpoint in pieces, read piece after piece.
-  static void clear_interactions(Simulation& sim) {
-    sim.interactions.for_each_array([](auto& v) { v.clear(); });
-    sim.apart_wake_.clear();
-  }
-
   // After reading: what the step derives from the state (the per-DE index of
   // the interactions), as the last neighbour build left it.
   static void finish_read(Simulation& sim) {
@@ -370,10 +389,12 @@ std::string checkpoint_piece_name(std::int64_t index, std::int64_t step, int ran
   return fmt::format("checkpoint-{}.step-{}.rank-{}-of-{}.h5", index % 2, step, rank, ranks);
 }
 
-CheckpointPiece write_checkpoint_piece(const std::string& path, const Simulation& sim, std::size_t begin,
-                                       std::size_t end, int rank, int ranks) {
+CheckpointPiece write_checkpoint_piece(const std::string& path, const Simulation& sim,
+                                       std::pair<std::size_t, std::size_t> des,
+                                       std::pair<std::size_t, std::size_t> interactions, int rank, int ranks) {
   silence_hdf5();
-  CheckpointPiece piece{fs::path(path).filename().string(), static_cast<std::int64_t>(end - begin), 0};
+  CheckpointPiece piece{fs::path(path).filename().string(), static_cast<std::int64_t>(des.second - des.first),
+                        static_cast<std::int64_t>(interactions.second - interactions.first), 0};
   write_file_atomically(path, [&](const std::string& temporary) {
     Writer w(temporary);
     w.header_text("format", kPieceFormatName);
@@ -382,7 +403,8 @@ CheckpointPiece write_checkpoint_piece(const std::string& path, const Simulation
     w.scalar("piece/step_count", sim.step_count);
     w.scalar("piece/rank", static_cast<std::int64_t>(rank));
     w.scalar("piece/ranks", static_cast<std::int64_t>(ranks));
-    CheckpointAccess::visit_interactions(w, sim, Rows{begin, end});
+    CheckpointAccess::visit_des(w, sim, Rows{des.first, des.second});
+    CheckpointAccess::visit_interactions(w, sim, Rows{interactions.first, interactions.second});
     piece.checksum = w.checksum.hash;
     w.header_scalar("checksum_fnv1a64", piece.checksum);
     w.close();
@@ -438,9 +460,9 @@ void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record
   visit_record(r, record);
   if (r.checksum.hash != checksum) r.fail("damaged: the checksum of its data does not match the one it records");
   if (!pieces.empty()) {
-    // The interactions, piece after piece in rank order, each the one this file lists.
-    CheckpointAccess::clear_interactions(sim);
+    // The DEs and the interactions, piece after piece in rank order, each the one this file lists.
     const fs::path folder = fs::path(path).parent_path();
+    std::size_t des = 0, interactions = 0;  // read so far
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       const CheckpointPiece& listed = pieces[k];
       const std::string file = (folder / listed.file).string();
@@ -460,17 +482,25 @@ void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record
         p.fail("damaged: it is piece " + std::to_string(rank) + " of " + std::to_string(ranks) + " at step " +
                std::to_string(step) + ", not the piece " + std::to_string(k) + " of " + std::to_string(pieces.size()) +
                " at step " + std::to_string(sim.step_count) + " that its checkpoint lists");
-      const std::size_t before = sim.interactions.size();
-      CheckpointAccess::visit_interactions(p, sim, Rows{before});
+      CheckpointAccess::visit_des(p, sim, Rows{des});
+      CheckpointAccess::visit_interactions(p, sim, Rows{interactions});
       if (p.checksum.hash != listed.checksum)
         p.fail("damaged: the checksum of its data does not match the one it records");
-      const std::size_t rows = sim.interactions.size() - before;
-      if (static_cast<std::int64_t>(rows) != listed.rows)
-        p.fail("damaged: it holds " + std::to_string(rows) + " interactions, its checkpoint lists " +
-               std::to_string(listed.rows));
+      const std::size_t piece_des = sim.particles.size() - des;
+      const std::size_t piece_interactions = sim.interactions.size() - interactions;
+      if (static_cast<std::int64_t>(piece_des) != listed.des ||
+          static_cast<std::int64_t>(piece_interactions) != listed.interactions)
+        p.fail("damaged: it holds " + std::to_string(piece_des) + " DEs and " + std::to_string(piece_interactions) +
+               " interactions, its checkpoint lists " + std::to_string(listed.des) + " and " +
+               std::to_string(listed.interactions));
+      des = sim.particles.size();
+      interactions = sim.interactions.size();
     }
   }
   const std::size_t n = sim.particles.size();
+  if (!sim.damping_region.empty() && sim.damping_region.size() != n)
+    r.fail("damaged: damping_region/region has " + std::to_string(sim.damping_region.size()) + " rows for " +
+           std::to_string(n) + " DEs");
   for (std::size_t k = 0; k < sim.interactions.size(); ++k)
     if (sim.interactions.first[k] >= sim.interactions.second[k] || sim.interactions.second[k] >= n)
       r.fail("damaged: interaction " + std::to_string(k) + " names DEs out of order or range");

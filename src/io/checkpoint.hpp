@@ -7,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/simulation.hpp"
@@ -15,10 +16,10 @@
 namespace demcrete {
 
 // The layouts' numbers: written to every file, and a file with another is refused.
-// Format 1: one file holds the whole state. Format 2: the same but for the
-// interactions, which are in pieces, one file for each MPI rank (its own
-// interactions, written by it), that the main file lists in rank order with
-// their rows and checksums (docs/reliability.md).
+// Format 1: one file holds the whole state. Format 2: the same but for the DEs
+// and the interactions, which are in pieces, one file for each MPI rank (its own
+// DEs and interactions, written by it), that the main file lists in rank order
+// with their rows and checksums (docs/reliability.md).
 inline constexpr std::int64_t kCheckpointFormat = 1;
 inline constexpr std::int64_t kCheckpointPiecesFormat = 2;
 
@@ -62,22 +63,24 @@ struct RunRecord {
 
 // One piece of a checkpoint (format 2), as its main file lists it.
 struct CheckpointPiece {
-  std::string file;            // its name, in the main file's folder
-  std::int64_t rows = 0;       // the interactions it holds
-  std::uint64_t checksum = 0;  // the checksum it records
+  std::string file;                // its name, in the main file's folder
+  std::int64_t des = 0;            // the DEs it holds
+  std::int64_t interactions = 0;   // the interactions it holds
+  std::uint64_t checksum = 0;      // the checksum it records
 };
 
 // Writes the checkpoint whole to a temporary beside `path`, syncs it, renames it.
-// With `pieces` (format 2), the interactions are those of the pieces, in order,
-// written before and left out of this file.
+// With `pieces` (format 2), the DEs and the interactions are those of the
+// pieces, in order, written before and left out of this file.
 void write_checkpoint(const std::string& path, const Simulation& sim, const RunRecord& record,
                       const std::vector<CheckpointPiece>& pieces = {});
 
-// A piece: the interactions [begin, end) of sim's store (a rank's own), at its
-// step, written as write_checkpoint writes (temporary, sync, rename) to `path`,
-// whose name is checkpoint_piece_name's.
-CheckpointPiece write_checkpoint_piece(const std::string& path, const Simulation& sim, std::size_t begin,
-                                       std::size_t end, int rank, int ranks);
+// A piece: the DEs and the interactions in the [begin, end) given of sim's (a
+// rank's own), at its step, written as write_checkpoint writes (temporary,
+// sync, rename) to `path`, whose name is checkpoint_piece_name's.
+CheckpointPiece write_checkpoint_piece(const std::string& path, const Simulation& sim,
+                                       std::pair<std::size_t, std::size_t> des,
+                                       std::pair<std::size_t, std::size_t> interactions, int rank, int ranks);
 
 // "checkpoint-K.step-S.rank-R-of-N.h5", K alternating as checkpoint_name's: a
 // name of its own for each step and rank count, so that the pieces of a new

@@ -307,12 +307,12 @@ void RunSession::write_snapshot_pieces(const std::string& stem) {
 void RunSession::checkpoint() {
   ScopedPhase timer(sim_.timers, Phase::Output);
   const std::int64_t index = record_.checkpoints_written++;  // (on every rank: the same names)
-  // On several ranks stepping their shares, each writes its own interactions in
-  // a piece and rank 0 the rest, which every rank holds alike once the DEs are
-  // shared; otherwise rank 0 writes the whole state.
+  // On several ranks stepping their shares, each writes its own DEs and
+  // interactions in a piece, which it holds up to date, and rank 0 the rest,
+  // which every rank holds alike: nothing is copied. Otherwise rank 0 writes the
+  // whole state.
   std::vector<CheckpointPiece> pieces;
   if (sim_.stepping_in_shares()) {
-    sim_.share_des();
     pieces = write_checkpoint_pieces(index);
   } else {
     sim_.share_state();
@@ -335,18 +335,17 @@ void RunSession::checkpoint() {
 }
 
 std::vector<CheckpointPiece> RunSession::write_checkpoint_pieces(std::int64_t index) {
-  // Into the run's folder (rank 0's), each rank's own interactions, named by
-  // step and rank; then every rank learns whether every piece was written (all
+  // Into the run's folder (rank 0's), each rank's own DEs and interactions, named
+  // by step and rank; then every rank learns whether every piece was written (all
   // stop if one was not: rank 0 would list a piece that is not there) and each
   // piece's rows and checksum, which rank 0's main file lists.
   const fs::path dir(settings_.run_dir.empty() ? settings_.out_dir : settings_.run_dir);
   const int rank = comm::rank(), ranks = comm::ranks();
-  const auto [k_begin, k_end] = sim_.own_interactions();
   CheckpointPiece own;
   std::string failure;
   try {
     own = write_checkpoint_piece((dir / checkpoint_piece_name(index, sim_.step_count, rank, ranks)).string(), sim_,
-                                 k_begin, k_end, rank, ranks);
+                                 sim_.own_des(), sim_.own_interactions(), rank, ranks);
   } catch (const std::exception& e) {
     failure = e.what();
   }
@@ -355,14 +354,15 @@ std::vector<CheckpointPiece> RunSession::write_checkpoint_pieces(std::int64_t in
     throw std::runtime_error(failure);
   }
   // (A sum of each rank's own entries, the others 0: every rank gets all.)
-  std::vector<unsigned long long> listed(2 * static_cast<std::size_t>(ranks), 0);
-  listed[2 * rank] = static_cast<unsigned long long>(own.rows);
-  listed[2 * rank + 1] = own.checksum;
+  std::vector<unsigned long long> listed(3 * static_cast<std::size_t>(ranks), 0);
+  listed[3 * rank] = static_cast<unsigned long long>(own.des);
+  listed[3 * rank + 1] = static_cast<unsigned long long>(own.interactions);
+  listed[3 * rank + 2] = own.checksum;
   comm::sum_over_ranks(listed);
   std::vector<CheckpointPiece> pieces;
   for (int r = 0; r < ranks; ++r)
-    pieces.push_back({checkpoint_piece_name(index, sim_.step_count, r, ranks),
-                      static_cast<std::int64_t>(listed[2 * r]), static_cast<std::uint64_t>(listed[2 * r + 1])});
+    pieces.push_back({checkpoint_piece_name(index, sim_.step_count, r, ranks), static_cast<std::int64_t>(listed[3 * r]),
+                      static_cast<std::int64_t>(listed[3 * r + 1]), static_cast<std::uint64_t>(listed[3 * r + 2])});
   return pieces;
 }
 

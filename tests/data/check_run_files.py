@@ -67,18 +67,23 @@ for k in range(2):
         continue
     with h5py.File(f, "r") as h:
         check(h.attrs["format"] == b"demcrete checkpoint", f"{f}: format attribute")
-        check(h["particles/position"].shape == (n, 3), f"{f}: particles/position is N x 3")
         h.visititems(lambda name, item: item[()] if isinstance(item, h5py.Dataset) else None)
-        if h.attrs["format_version"] == 2:  # written on several MPI ranks: its pieces, one a rank
-            files = h["interaction_pieces/files"][()].decode().split()
-            rows = h["interaction_pieces/rows"][()]
-            check(len(files) == len(rows) > 0, f"{f}: lists its pieces and their rows")
-            for r, (piece, count) in enumerate(zip(files, rows)):
-                listed.add(piece)
-                with h5py.File(path(piece), "r") as p:
-                    check(p.attrs["format"] == b"demcrete checkpoint piece", f"{piece}: format attribute")
-                    check(p["piece"].attrs["rank"] == r, f"{piece}: is the piece of rank {r}")
-                    check(p["interactions/first"].shape == (count,), f"{piece}: holds the {count} rows {f} lists")
+        if h.attrs["format_version"] == 1:
+            check(h["particles/position"].shape == (n, 3), f"{f}: particles/position is N x 3")
+            continue
+        # Written on several MPI ranks: its DEs and interactions in pieces, one a rank.
+        files = h["pieces/files"][()].decode().split()
+        des, interactions = h["pieces/des"][()], h["pieces/interactions"][()]
+        check(len(files) == len(des) == len(interactions) > 0, f"{f}: lists its pieces and their rows")
+        check(sum(des) == n, f"{f}: its pieces hold the N DEs")
+        for r, (piece, m, k) in enumerate(zip(files, des, interactions)):
+            listed.add(piece)
+            with h5py.File(path(piece), "r") as p:
+                check(p.attrs["format"] == b"demcrete checkpoint piece", f"{piece}: format attribute")
+                check(p["piece"].attrs["rank"] == r, f"{piece}: is the piece of rank {r}")
+                check(p["particles/position"].shape == (m, 3), f"{piece}: holds the {m} DEs {f} lists")
+                check(p["interactions/first"].shape == (k,), f"{piece}: holds the {k} interactions {f} lists")
+                p.visititems(lambda name, item: item[()] if isinstance(item, h5py.Dataset) else None)
 # The pieces in the folder are those the checkpoints list (those they replaced
 # are removed) once the run has ended (summary.json): a killed run may leave the
 # pieces of a checkpoint whose main file it had not written yet.
