@@ -194,6 +194,14 @@ TEST(Checkpoint, InPiecesContinuesWithTheSameBits) {
   EXPECT_FALSE(std::filesystem::exists(folder / checkpoint_piece_name(0, 410, 1, 2)));
   EXPECT_TRUE(std::filesystem::exists(folder / checkpoint_piece_name(1, 300, 0, 2)));
   EXPECT_TRUE(std::filesystem::exists(folder / pieces[0].file));
+  // At a restart, in both K, those that no main file lists (here there is no
+  // checkpoint 1); a kill may have left them after the main file was replaced.
+  std::ofstream(folder / checkpoint_piece_name(0, 390, 0, 2)) << "the replaced checkpoint's";
+  remove_unlisted_checkpoint_pieces(folder.string());
+  EXPECT_FALSE(std::filesystem::exists(folder / checkpoint_piece_name(0, 390, 0, 2)));
+  EXPECT_FALSE(std::filesystem::exists(folder / checkpoint_piece_name(1, 300, 0, 2)));
+  EXPECT_TRUE(std::filesystem::exists(folder / pieces[0].file));
+  EXPECT_TRUE(std::filesystem::exists(folder / pieces[1].file));
   std::filesystem::remove_all(folder);
 }
 

@@ -521,6 +521,30 @@ void remove_stale_checkpoint_pieces(const std::string& folder, std::int64_t inde
   }
 }
 
+void remove_unlisted_checkpoint_pieces(const std::string& folder) {
+  for (int k = 0; k < 2; ++k) {
+    const std::string main = (fs::path(folder) / checkpoint_name(k)).string();
+    std::vector<CheckpointPiece> listed;
+    std::error_code ec;
+    if (fs::exists(main, ec)) {
+      try {
+        Reader r(main);
+        std::int64_t format = 0;
+        if (!r.header_scalar("format_version", format)) continue;
+        if (format == kCheckpointPiecesFormat) {
+          std::string files;
+          r.text("pieces/files", files);
+          for (std::size_t start = 0, end; (end = files.find('\n', start)) != std::string::npos; start = end + 1)
+            listed.push_back({files.substr(start, end - start), 0, 0, 0});
+        }
+      } catch (const CheckpointError&) {
+        continue;  // (a main file it cannot read: nothing of its checkpoint is removed)
+      }
+    }
+    remove_stale_checkpoint_pieces(folder, k, listed);
+  }
+}
+
 RunRecord inspect_checkpoint(const std::string& path) {
   Simulation scratch;
   RunRecord record;

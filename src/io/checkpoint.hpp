@@ -93,6 +93,12 @@ std::string checkpoint_piece_name(std::int64_t index, std::int64_t step, int ran
 void remove_stale_checkpoint_pieces(const std::string& folder, std::int64_t index,
                                     const std::vector<CheckpointPiece>& keep);
 
+// The same for both checkpoints, each keeping what its main file lists (at a
+// restart: a run killed after a main file was replaced and before the pieces it
+// no longer lists were removed leaves them). A main file that cannot be read
+// keeps all the pieces of its K.
+void remove_unlisted_checkpoint_pieces(const std::string& folder);
+
 // Reads a checkpoint into `sim` (DEs, interactions, walls, bodies, their contacts,
 // energies, neighbour-list state, step and time) and `record`, its pieces too
 // (format 2: the whole store, whatever the rank count that wrote it). `sim` must hold the

@@ -171,6 +171,7 @@ RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings setting
     result_.max_abs_balance_error = record_.max_abs_balance_error;
     result_.final_balance_error = record_.final_balance_error;
     remove_stale_temporaries(out.string());
+    if (settings_.write_files) remove_unlisted_checkpoint_pieces(out.string());
     if (writes_vtk) remove_stale_temporaries((out / "vtk").string());
   } else {
     record_.loop_first_step = sim_.step_count;

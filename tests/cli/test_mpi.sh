@@ -3,8 +3,9 @@
 # uniaxial test and 0.5 ms of the reference impact (also with the shares moved
 # at every other build of the list). A run stopped on 2 ranks, its checkpoints in
 # pieces, restarts on 1 and on 3 to the same bits (the block; the reference impact
-# on 3, through its builds); a divergence one rank finds stops every rank with one rank's line; a refused
-# folder stops every rank with exit 2 (docs/parallel.md).
+# on 3, through its builds); killed by SIGKILL again and again on 2 ranks, it
+# restarts to the same bits; a divergence one rank finds stops every rank with
+# one rank's line; a refused folder stops every rank with exit 2 (docs/parallel.md).
 source "$(dirname "$0")/common.sh"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # CI runs as root
 export OMPI_MCA_rmaps_base_oversubscribe=1
@@ -146,6 +147,47 @@ stop_on_2_ranks "$WORK/ref-stopped" "$WORK/ref-1x2/series.csv" "${ref_args[@]}" 
 DEMCRETE_TEST_MOVE_SHARES=1 mpirun -np 3 "$DEMCRETE" run --restart "$WORK/ref-stopped" --threads 1 --quiet ||
   fail "the reference impact: restart on 3 ranks"
 same_as "$WORK/ref-1x2" "$WORK/ref-stopped" "the reference impact stopped on 2 ranks, continued on 3"
+passed=$((passed + 1))
+
+# SIGKILL at random moments on 2 ranks (both ranks at once, as when a node is
+# lost): restarted on 2 ranks from the last checkpoint (or from the start) each
+# time, every file whole after each kill (the checkpoints' pieces listed and
+# readable), and each run, finished at last, has the bits of one rank's run.
+export DEMCRETE_TOOLS="$WORK/no-tools"  # no plots: the kills are for the time loop
+kill_args=("$WORK/block.toml" --set simulation.steps=1000 --set simulation.checkpoint_every_steps=25
+  --set simulation.vtk_every=-1)
+"$DEMCRETE" run "${kill_args[@]}" --out "$WORK/kill-ref" --threads 1 --quiet
+kills=0 restarts=0 runs=0
+while [ "$kills" -lt "${KILLS:-5}" ]; do
+  dir="$WORK/killed-$runs"
+  runs=$((runs + 1))
+  while true; do
+    if [ -e "$dir/checkpoint-0.h5" ]; then
+      mpirun -np 2 "$DEMCRETE" run --restart "$dir" --threads 1 --quiet > /dev/null 2> "$WORK/err.txt" < /dev/null &
+      restarts=$((restarts + 1))
+    else
+      rm -rf "$dir"
+      mpirun -np 2 "$DEMCRETE" run "${kill_args[@]}" --out "$dir" --threads 1 --quiet > /dev/null 2> "$WORK/err.txt" \
+        < /dev/null &
+    fi
+    pid=$!
+    sleep "$((RANDOM % 3)).$((RANDOM % 10))$((RANDOM % 10))"
+    ranks=$(pgrep -P "$pid" || true)
+    # shellcheck disable=SC2086 # (one pid a word)
+    if [ -n "$ranks" ] && kill -KILL $ranks 2> /dev/null; then
+      wait "$pid" 2> /dev/null || true
+      kills=$((kills + 1))
+      /usr/bin/python3 "$SRC/tests/data/check_run_files.py" "$dir" 13500 || fail "after kill $kills on 2 ranks: a file"
+      grep -q '"completed": true' "$dir/summary.json" 2> /dev/null && break
+    else
+      wait "$pid" || fail "2 ranks, after $kills kills: exit $?: $(head -1 "$WORK/err.txt")"
+      break
+    fi
+  done
+  same_as "$WORK/kill-ref" "$dir" "run $runs killed on 2 ranks"
+done
+unset DEMCRETE_TOOLS
+echo "2 ranks: $kills kills in $runs runs, $restarts restarts from a checkpoint; each run the bits of one rank's"
 passed=$((passed + 1))
 
 # A divergence one rank alone finds (DEMCRETE_TEST_NAN_AT_STEP: the last DE, which
