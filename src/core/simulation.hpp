@@ -91,8 +91,7 @@ class Simulation {
   void share_state();
   // The same for the DEs alone (positions, velocities, spins, forces and torques):
   // between samples a rank's copy of another rank's DE is up to date only if it
-  // reads it in the step. For a scenario that reads DEs after every step, and
-  // for the main file of a checkpoint in pieces (rank 0 writes every DE).
+  // reads it in the step. For a scenario that reads DEs after every step.
   void share_des();
   // The DEs this rank steps, and the interactions of which they are `first`
   // ([begin, end) of each): on several ranks the part of the state this rank
@@ -103,7 +102,8 @@ class Simulation {
   std::pair<std::size_t, std::size_t> own_interactions() const;
   // Several ranks, each stepping its share of the current DEs (from the first
   // step on): a rank then holds up to date its own DEs and interactions and the
-  // DEs at their other ends, and writes its piece of each VTK snapshot.
+  // DEs at their other ends, and writes its piece of each VTK snapshot and
+  // checkpoint.
   bool stepping_in_shares() const { return ranks_current(); }
   // At the last assignment of the shares (0 on one rank), over all ranks: the
   // interaction records sent in a step (the interactions between two ranks'

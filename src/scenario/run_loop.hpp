@@ -19,12 +19,12 @@ struct RunSettings {
   bool progress_records = false;  // off a terminal: a progress record every 5 % or 30 s
   ScenarioSource source;     // recorded in the checkpoints
   std::string restart_from;  // a checkpoint to continue from (empty: from t = 0)
-  // false on the MPI ranks other than 0 (docs/parallel.md): the same steps, but no
-  // checkpoint, of the VTK snapshots only their pieces, and series.csv in their own
-  // scratch folder.
+  // false on the MPI ranks other than 0 (docs/parallel.md): the same steps, but of
+  // the VTK snapshots and checkpoints only their pieces, and series.csv in their
+  // own scratch folder.
   bool write_files = true;
   // The run's folder on every rank (rank 0's; empty: out_dir): where each rank
-  // writes its piece of a VTK snapshot when the ranks step their shares.
+  // writes its piece of a VTK snapshot or checkpoint when the ranks step their shares.
   std::string run_dir;
 };
 

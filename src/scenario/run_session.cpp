@@ -264,6 +264,19 @@ void RunSession::snapshot() {
     atomically(dir / "bodies.pvd", [&](const std::string& f) { write_pvd(f, record_.body_snapshots); });
 }
 
+namespace {
+
+// After each rank has written its piece of a file (failure: what went wrong
+// here, or empty): every rank learns whether every piece was written, and all
+// stop if one was not (rank 0 would list a piece that is not there).
+void stop_unless_every_rank_wrote(std::string failure, const std::string& piece) {
+  if (comm::max_over_ranks(failure.empty() ? 0 : 1) == 0) return;
+  if (failure.empty()) failure = piece + " could not be written on another MPI rank";
+  throw std::runtime_error(failure);
+}
+
+}  // namespace
+
 void RunSession::write_snapshot_pieces(const std::string& stem) {
   // Each rank its own DEs and the links of its own interactions, in the run's
   // folder, as particles_STEM_R.vtu and links_STEM_R.vtu (R its rank); once
@@ -288,12 +301,7 @@ void RunSession::write_snapshot_pieces(const std::string& stem) {
   } catch (const std::exception& e) {
     failure = e.what();
   }
-  // Every rank learns whether every piece was written, and all stop if one was
-  // not (rank 0's .pvtu would list a piece that is not there).
-  if (comm::max_over_ranks(failure.empty() ? 0 : 1) != 0) {
-    if (failure.empty()) failure = "a VTK piece of step " + stem + " could not be written on another MPI rank";
-    throw std::runtime_error(failure);
-  }
+  stop_unless_every_rank_wrote(failure, "a VTK piece of step " + stem);
   if (!settings_.write_files) return;
   std::vector<std::string> particle_pieces, link_pieces;
   for (int r = 0; r < comm::ranks(); ++r) {
@@ -337,9 +345,8 @@ void RunSession::checkpoint() {
 
 std::vector<CheckpointPiece> RunSession::write_checkpoint_pieces(std::int64_t index) {
   // Into the run's folder (rank 0's), each rank's own DEs and interactions, named
-  // by step and rank; then every rank learns whether every piece was written (all
-  // stop if one was not: rank 0 would list a piece that is not there) and each
-  // piece's rows and checksum, which rank 0's main file lists.
+  // by step and rank; then, every piece written, every rank learns each piece's
+  // rows and checksum, which rank 0's main file lists.
   const fs::path dir(settings_.run_dir.empty() ? settings_.out_dir : settings_.run_dir);
   const int rank = comm::rank(), ranks = comm::ranks();
   CheckpointPiece own;
@@ -350,10 +357,7 @@ std::vector<CheckpointPiece> RunSession::write_checkpoint_pieces(std::int64_t in
   } catch (const std::exception& e) {
     failure = e.what();
   }
-  if (comm::max_over_ranks(failure.empty() ? 0 : 1) != 0) {
-    if (failure.empty()) failure = "a checkpoint piece could not be written on another MPI rank";
-    throw std::runtime_error(failure);
-  }
+  stop_unless_every_rank_wrote(failure, "a checkpoint piece");
   // (A sum of each rank's own entries, the others 0: every rank gets all.)
   std::vector<unsigned long long> listed(3 * static_cast<std::size_t>(ranks), 0);
   listed[3 * rank] = static_cast<unsigned long long>(own.des);
