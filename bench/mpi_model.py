@@ -8,8 +8,8 @@ for comparison, with the checkpoints gathered on rank 0 and written by it.
 usage: bench/mpi_model.py [DES=2e6] [CHECKPOINT_EVERY=0]  (a checkpoint every
 CHECKPOINT_EVERY steps, 0: none; each rank writes its own DEs and interactions
 in its piece, nothing copied; a VTK snapshot, written in pieces, and a series
-row copy nothing; a section, a handful in an impact, copies the whole state to
-rank 0 and is left out)
+row copy nothing; a section, a handful in an impact, sends rank 0 the rows of
+the DEs and links at its plane, and is left out)
 """
 import math
 import sys

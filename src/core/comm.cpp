@@ -1,5 +1,6 @@
 #include "core/comm.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 
 #ifdef DEMCRETE_WITH_MPI
@@ -173,6 +174,20 @@ std::string text_of_rank0(const std::string& text) {
   begin[0] = 0;
   share_pieces(bytes, begin);
   return std::string(bytes.begin(), bytes.end());
+}
+
+std::string texts_on_rank0(const std::string& text) {
+  if (ranks() <= 1) return text;
+  const auto n = static_cast<std::size_t>(ranks()), r = static_cast<std::size_t>(rank());
+  std::vector<unsigned long long> lengths(n, 0);
+  lengths[r] = text.size();
+  sum_over_ranks(lengths);
+  std::vector<std::size_t> begin(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) begin[i + 1] = begin[i] + lengths[i];
+  std::vector<char> bytes(r == 0 ? begin[n] : text.size());
+  std::copy(text.begin(), text.end(), bytes.begin());
+  gather_pieces(bytes, begin);
+  return r == 0 ? std::string(bytes.begin(), bytes.end()) : std::string();
 }
 
 }  // namespace demcrete::comm

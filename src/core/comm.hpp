@@ -59,4 +59,8 @@ void sum_over_ranks(std::vector<unsigned long long>& values);
 // Rank 0's `text` on every rank (what the others pass is not read).
 std::string text_of_rank0(const std::string& text);
 
+// Every rank's `text` joined in rank order, on rank 0 (the others get an empty
+// string): the rows each rank writes of a file that rank 0 writes.
+std::string texts_on_rank0(const std::string& text);
+
 }  // namespace demcrete::comm

@@ -13,6 +13,7 @@
 #include "analysis/formulae.hpp"
 #include "analysis/link_statistics.hpp"
 #include "build/slab.hpp"
+#include "core/comm.hpp"
 #include "core/error.hpp"
 #include "io/atomic_file.hpp"
 #include "scenario/scenarios.hpp"
@@ -202,7 +203,7 @@ class ImpactRun : public PreparedRun {
         time_of_max_penetration_ = s.time;
       }
       while (next_section_ < std::size(kSectionTimes) && s.time >= kSectionTimes[next_section_] - 0.5 * s.dt) {
-        sim_.share_state();  // a section reads every interaction (on several ranks)
+        ScopedPhase timer(sim_.timers, Phase::Output);
         write_section(out / "sections", kSectionTimes[next_section_]);
         ++next_section_;
       }
@@ -284,44 +285,54 @@ class ImpactRun : public PreparedRun {
 
  private:
   // The DEs cut by the mid-plane y = Ly/2 and the links whose midpoint lies
-  // within r_max of it, at time t (t < 0: the end of the run).
+  // within r_max of it, at time t (t < 0: the end of the run). Each rank forms
+  // the rows of its own DEs and interactions, which it holds up to date with the
+  // DEs at their other ends (the damage of a DE counts its links, its own
+  // interactions or its ghosts), and rank 0 writes them in rank order: the rows
+  // one rank writes, in its order. Nothing but the rows is copied.
   void write_section(const fs::path& dir, double t) const {
     const std::string tag = t < 0 ? std::string("final") : fmt::format("t{:.3f}ms", 1e3 * t);
     const double y_mid = 0.5 * sim_.params.slab.size_m[1];
+    const double band = sim_.params.packing.r_max_m;
     const ParticleStore& P = sim_.particles;
+    const InteractionStore& s = sim_.interactions;
+    const auto [de_begin, de_end] = sim_.own_des();
+    const auto [k_begin, k_end] = sim_.own_interactions();
     const std::vector<double> damage = damage_per_de(sim_);
+    std::string de_rows, link_rows;
+    for (std::size_t k = de_begin; k < de_end; ++k) {
+      if (std::fabs(P.position[k].y() - y_mid) > P.radius[k]) continue;
+      de_rows += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", P.position[k].x(), P.position[k].y(),
+                             P.position[k].z(), P.radius[k], material_name(P.material[k]), damage[k],
+                             P.velocity[k].norm());
+    }
+    // The links (intact or broken) and the contacts that have compacted; reached_hardening
+    // marks those of the paper's hardening count (docs/model.md).
+    for (std::size_t k = k_begin; k < k_end; ++k) {
+      const LinkHistory& hist = s.history[k];
+      const bool contact = hist.kind == InteractionKind::Contact;
+      if (!(hist.flags & (kWasCohesive | kWasSteel)) && !(contact && hist.max_closure > 0.0)) continue;
+      const Vec3 mid = 0.5 * (P.position[s.first[k]] + P.position[s.second[k]]);
+      if (std::fabs(mid.y() - y_mid) > band) continue;
+      const bool reached = contact ? hist.max_closure > 0.0 && s.normal_force[k] < 0.0
+                                   : hist.kind == InteractionKind::ConcreteLink && (hist.flags & kEverHardened);
+      link_rows += fmt::format("{:.6g},{:.6g},{},{},{},{},{:.6g},{}\n", mid.x(), mid.z(),
+                               link_state_name(reported_state(hist)), (hist.flags & kEverHardened) ? 1 : 0,
+                               reached ? 1 : 0, (hist.flags & kBrokeInShear) ? 1 : 0, s.normal_force[k],
+                               (hist.flags & kWasSteel) ? 1 : 0);
+    }
+    de_rows = comm::texts_on_rank0(de_rows);
+    link_rows = comm::texts_on_rank0(link_rows);
+    if (comm::rank() != 0) return;
     write_file_atomically((dir / ("des_" + tag + ".csv")).string(), [&](const std::string& temporary) {
       std::ofstream des(temporary);
       des << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << "\n";
-      des << "x_m,y_m,z_m,radius_m,material,damage,speed_m_s\n";
-      for (std::size_t k = 0; k < P.size(); ++k) {
-        if (std::fabs(P.position[k].y() - y_mid) > P.radius[k]) continue;
-        des << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", P.position[k].x(), P.position[k].y(),
-                           P.position[k].z(), P.radius[k], material_name(P.material[k]), damage[k],
-                           P.velocity[k].norm());
-      }
+      des << "x_m,y_m,z_m,radius_m,material,damage,speed_m_s\n" << de_rows;
     });
-    const InteractionStore& s = sim_.interactions;
-    const double band = sim_.params.packing.r_max_m;
     write_file_atomically((dir / ("links_" + tag + ".csv")).string(), [&](const std::string& temporary) {
       std::ofstream links(temporary);
       links << "# t_s=" << fmt::format("{:.9g}", sim_.time) << " section y_m=" << y_mid << " band_m=" << band << "\n";
-      // The links (intact or broken) and the contacts that have compacted; reached_hardening
-      // marks those of the paper's hardening count (docs/model.md).
-      links << "x_m,z_m,state,ever_hardened,reached_hardening,broke_in_shear,normal_force_n,steel\n";
-      for (std::size_t k = 0; k < s.size(); ++k) {
-        const LinkHistory& hist = s.history[k];
-        const bool contact = hist.kind == InteractionKind::Contact;
-        if (!(hist.flags & (kWasCohesive | kWasSteel)) && !(contact && hist.max_closure > 0.0)) continue;
-        const Vec3 mid = 0.5 * (P.position[s.first[k]] + P.position[s.second[k]]);
-        if (std::fabs(mid.y() - y_mid) > band) continue;
-        const bool reached = contact ? hist.max_closure > 0.0 && s.normal_force[k] < 0.0
-                                     : hist.kind == InteractionKind::ConcreteLink && (hist.flags & kEverHardened);
-        links << fmt::format("{:.6g},{:.6g},{},{},{},{},{:.6g},{}\n", mid.x(), mid.z(),
-                             link_state_name(reported_state(hist)), (hist.flags & kEverHardened) ? 1 : 0,
-                             reached ? 1 : 0, (hist.flags & kBrokeInShear) ? 1 : 0, s.normal_force[k],
-                             (hist.flags & kWasSteel) ? 1 : 0);
-      }
+      links << "x_m,z_m,state,ever_hardened,reached_hardening,broke_in_shear,normal_force_n,steel\n" << link_rows;
     });
   }
 

@@ -1,5 +1,5 @@
 # One run on 1, 2 and 3 MPI ranks, 1 and 2 threads each (and 4 ranks for the
-# block), gives the same bits (final.csv, series.csv): a bonded block, the
+# block), gives the same bits (final.csv, series.csv, the sections): a bonded block, the
 # uniaxial test and 0.5 ms of the reference impact (also with the shares moved
 # at every other build of the list). A run stopped on 2 ranks, its checkpoints in
 # pieces, restarts on 1 and on 3 to the same bits (the block; the reference impact
@@ -94,7 +94,10 @@ passed=$((passed + 1))
 # 0.5 ms of the reference impact (39,023 DEs).
 ref_args=("$SRC/examples/impact-reference.toml" --set simulation.duration_s=0.0005)
 on_ranks 1 2 "$WORK/ref-1x2" "${ref_args[@]}"
-check_on reference "$WORK/ref-1x2" damage.csv "2x1 3x1" "${ref_args[@]}"
+# The sections (at 0.35 and 0.5 ms and at the end), of each rank's rows: the same files.
+ref_files="damage.csv $(cd "$WORK/ref-1x2" && echo sections/*.csv)"
+[ "$(wc -w <<< "$ref_files")" -eq 7 ] || fail "the reference's 0.5 ms wrote other sections than three: $ref_files"
+check_on reference "$WORK/ref-1x2" "$ref_files" "2x1 3x1" "${ref_args[@]}"
 # A build sends each rank the DEs near its share (a layer), not every DE: over the
 # 3 ranks, fewer than half the 2 x 39,023 records of every DE to both other ranks.
 /usr/bin/python3 - "$WORK/reference-3x1/summary.json" <<'PY' || fail "a build on 3 ranks sent more than a layer of DEs"
@@ -109,7 +112,7 @@ PY
 # and the ghost layer's cells looked up in their sorted list (as when a DE has flown
 # far away) rather than in a table.
 export DEMCRETE_TEST_MOVE_SHARES=1 DEMCRETE_TEST_CELL_LIST=1
-check_on reference-moved "$WORK/ref-1x2" damage.csv "3x1" "${ref_args[@]}"
+check_on reference-moved "$WORK/ref-1x2" "$ref_files" "3x1" "${ref_args[@]}"
 unset DEMCRETE_TEST_MOVE_SHARES DEMCRETE_TEST_CELL_LIST
 passed=$((passed + 1))
 
