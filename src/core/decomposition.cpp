@@ -113,12 +113,8 @@ void Simulation::assign_ranks() {
   if (ranks <= 1) return;
   const std::size_t n = particles.size();
   const InteractionStore& s = interactions;
-  store_gathered_ = false;  // a step: rank 0 keeps its part again, below
   // The shares, and the routes between them, are those of this build of the list.
-  if (ranks_assigned_at_ == rebuild_count && ranks_current()) {
-    if (!store_is_local_) localise_store(false);  // rank 0 after share_state
-    return;
-  }
+  if (ranks_assigned_at_ == rebuild_count && ranks_current()) return;
   rank_ = comm::rank();
   // Whole blocks of kBlock DEs (the integration's sums, core/integrate.cpp; the
   // force loop's blocks divide them), each weighed by its interactions (as
@@ -158,16 +154,16 @@ void Simulation::assign_ranks() {
     for (int r = 1; r < ranks; ++r) rank_des_[r] = std::min(n, std::max(rank_des_[r - 1], rank_des_[r] + kBlock));
   ranks_assigned_at_ = rebuild_count;
   if (!store_is_local_) {
-    localise_store(true);  // the whole store, the same on every rank: each keeps its part
+    localise_store();  // the whole store, the same on every rank: each keeps its part
     return;
   }
   move_own_interactions(old_shares);
   fetch_ghosts();
   fetch_new_kinematics(old_shares);
-  set_layout(true);
+  set_layout();
 }
 
-void Simulation::localise_store(bool every_rank) {
+void Simulation::localise_store() {
   // The whole store is up to date on every rank: this rank keeps the
   // interactions of its DEs as `first` and, before them in store order (their
   // `first` DEs come earlier), those of earlier ranks' DEs whose `second` it steps.
@@ -193,7 +189,7 @@ void Simulation::localise_store(bool every_rank) {
   s.for_each_array(compact);
   ghost_count_ = ghosts;
   store_is_local_ = true;
-  set_layout(every_rank);
+  set_layout();
 }
 
 void Simulation::keep_own_interactions() {
@@ -275,14 +271,14 @@ void Simulation::fetch_ghosts() {
   ghost_count_ = in.size();
 }
 
-void Simulation::set_layout(bool every_rank) {
+void Simulation::set_layout() {
   const std::size_t n = particles.size();
   interactions.build_adjacency(n, force_block_size(n));
   apart_wake_.assign(interactions.size(), 0);  // (all awake: the same results)
-  set_routes(every_rank);
+  set_routes();
 }
 
-void Simulation::set_routes(bool every_rank) {
+void Simulation::set_routes() {
   const InteractionStore& s = interactions;
   // The border: the interactions between this rank's DEs and another's. Since
   // first < second, the rank that steps one (it steps `first`) comes before
@@ -312,9 +308,7 @@ void Simulation::set_routes(bool every_rank) {
   });
   BorderRoute& route = border_des_;
   set_route(route, to, from);
-  // What a step sends, over all ranks (summary.json): counted when every rank
-  // sets its routes (rank 0 alone sets them again after share_state, the same).
-  if (!every_rank) return;
+  // What a step sends, over all ranks (summary.json).
   std::vector<unsigned long long> sent = {links.send_item.size(), route.send_item.size(),
                                           links.send_peer.size() + route.send_peer.size()};
   comm::sum_over_ranks(sent);
@@ -349,7 +343,7 @@ void Simulation::share_interaction_state() {
   if (rank_des_.empty()) return;
   // Each rank has stepped the interactions of which its DEs are `first`; the
   // gather of the others' DEs needs those at the border, copied here. The rest
-  // is copied only when the whole store is read (share_state).
+  // stays with its rank.
   send_interaction_state(border_interactions_);
   forces_shared_ = false;  // the gather is still to come
 }
@@ -409,34 +403,19 @@ void Simulation::share_des() {
   comm::share_pieces(particles.torque, rank_des_);
 }
 
-void Simulation::share_state() {
-  if (rank_des_.empty()) return;
-  share_des();
-  // (The same answer on every rank: the whole store on every rank before the
-  // first step, or at rank 0 since this step's first call.)
-  if (!store_is_local_ || store_gathered_) return;
-  // Every rank's own interactions, in rank order, into rank 0, which writes the
-  // files: the whole store, in store order. The others keep their part (what
-  // they write goes to their private folder, docs/parallel.md).
-  const int ranks = static_cast<int>(rank_des_.size()) - 1;
-  InteractionStore& s = interactions;
-  const std::vector<std::size_t> begin = exchange::piece_begins(s.size() - ghost_count_, rank_, ranks);
-  const bool writer = rank_ == 0;
-  const auto whole = [&](auto& v) {
-    if (!writer) {
-      comm::gather_pieces(v.data() + ghost_count_, sizeof(v[0]), begin);
-      return;
-    }
-    v.resize(begin[ranks]);  // (rank 0 has no ghosts: its piece is in place)
-    comm::gather_pieces(v, begin);
-  };
-  s.for_each_array(whole);
-  store_gathered_ = true;
-  if (!writer) return;
-  store_is_local_ = false;  // until the next step keeps rank 0's part (assign_ranks)
-  const std::size_t n = particles.size();
-  s.build_adjacency(n, force_block_size(n));
-  apart_wake_.assign(s.size(), 0);
+void Simulation::gather_des() {
+  if (!ranks_current()) return;  // (every rank holds every DE up to date)
+  // Each rank's own DEs into rank 0; the others keep theirs (what they write goes
+  // to their private folder, docs/parallel.md). The interactions stay with their
+  // ranks.
+  ParticleStore& P = particles;
+  const std::size_t own = rank_ == 0 ? 0 : rank_des_[rank_];  // (rank 0's piece is in place)
+  const auto gather = [&](auto& v) { comm::gather_pieces(v.data() + own, sizeof(v[0]), rank_des_); };
+  gather(P.position);
+  gather(P.velocity);
+  gather(P.angular_velocity);
+  gather(P.force);
+  gather(P.torque);
 }
 
 }  // namespace demcrete

@@ -80,16 +80,15 @@ class Simulation {
   EnergySnapshot energy_snapshot() const;
   // On several MPI ranks (docs/parallel.md) each rank holds, during the steps,
   // only the interactions of its own DEs (as `first`) and those at its border,
-  // and its DEs up to date; this copies every rank's DEs to every rank and every
-  // rank's interactions to rank 0, so that rank 0 can read the whole state
-  // (sections, the end's outputs; VTK and checkpoints before the first step,
-  // after it each rank writes its piece of them) until the next step, which
-  // keeps its part again (the other ranks read their own part: what they write
-  // goes to their private folder). Every rank must call it at the same point of
-  // the run (the run loop and the scenarios do before what reads it). Nothing to
-  // do on one rank.
-  void share_state();
-  // The same for the DEs alone (positions, velocities, spins, forces and torques):
+  // and its DEs up to date; this copies every rank's DEs (positions, velocities,
+  // spins, forces and torques) into rank 0, which writes the end's outputs from
+  // them. The interactions stay with their ranks: what
+  // reads them counts each rank's own and sums the counts or gathers the rows
+  // (the link statistics, the sections, the damage per DE). Every rank must call
+  // it at the same point of the run. Nothing to do on one rank, nor before the
+  // first step (every rank holds everything).
+  void gather_des();
+  // The same into every rank (positions, velocities, spins, forces and torques):
   // between samples a rank's copy of another rank's DE is up to date only if it
   // reads it in the step. For a scenario that reads DEs after every step.
   void share_des();
@@ -186,15 +185,11 @@ class Simulation {
   // store_is_local_, it holds the interactions of which this rank's DEs are
   // `first` (its own), after the ghost_count_ interactions of earlier ranks'
   // DEs whose `second` it steps (its ghosts), in store order; otherwise the
-  // whole store (on every rank before the first step and after a restart, on
-  // rank 0 after share_state).
+  // whole store (on every rank before the first step and after a restart).
   bool store_is_local_ = false;
   std::size_t ghost_count_ = 0;
-  // share_state has copied the whole store into rank 0 since the last step (on every rank).
-  bool store_gathered_ = false;
-  // The whole store, up to date: keeps this rank's own interactions and ghosts
-  // (on every rank, or on rank 0 alone after share_state: every_rank false).
-  void localise_store(bool every_rank);
+  // The whole store, up to date on every rank: each keeps its own interactions and ghosts.
+  void localise_store();
   // A build: drops all but this rank's own interactions, which it then merges.
   void keep_own_interactions();
   // After a build, the shares set anew: each rank's own interactions (with their
@@ -203,9 +198,9 @@ class Simulation {
   void move_own_interactions(const std::vector<std::size_t>& old_shares);
   void fetch_ghosts();
   // The adjacency, the sleep cache and the border routes of a new store layout;
-  // what the routes send is counted over the ranks when every rank sets them.
-  void set_layout(bool every_rank);
-  void set_routes(bool every_rank);
+  // what the routes send is counted over the ranks (every rank sets them).
+  void set_layout();
+  void set_routes();
   void share_interaction_state();
   // After the wall and body contacts: each rank's (those of its DEs) to every rank.
   void share_body_contacts();

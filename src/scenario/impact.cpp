@@ -336,11 +336,15 @@ class ImpactRun : public PreparedRun {
     });
   }
 
+  // The damage of each DE, a row each: each rank forms its own DEs' rows (their
+  // links are its own interactions or its ghosts), rank 0 writes them in rank order.
   void write_damage_csv(const std::string& path) const {
     const std::vector<double> damage = damage_per_de(sim_);
-    std::string text = "damage\n";
-    for (double d : damage) text += fmt::format("{:.6g}\n", d);
-    write_text_atomically(path, text);
+    const auto [begin, end] = sim_.own_des();
+    std::string rows;
+    for (std::size_t p = begin; p < end; ++p) rows += fmt::format("{:.6g}\n", damage[p]);
+    rows = comm::texts_on_rank0(rows);
+    if (comm::rank() == 0) write_text_atomically(path, "damage\n" + rows);
   }
 
   void summarise(nlohmann::json& j, const LinkMaxima& maxima) const {

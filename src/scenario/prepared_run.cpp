@@ -37,7 +37,7 @@ std::string PreparedRun::checkpoint() {
 
 nlohmann::json PreparedRun::finish(const std::string& out_dir) {
   if (!session_) throw std::logic_error("the run has not begun");
-  simulation().share_state();  // the end's outputs read every interaction (on several ranks)
+  simulation().gather_des();  // the end's outputs read every DE (on several ranks, on rank 0)
   return conclude(session_->result(), out_dir);
 }
 

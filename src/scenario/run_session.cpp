@@ -243,7 +243,6 @@ void RunSession::snapshot() {
   } else {
     // One rank, or several before the first step (every rank holds everything):
     // one file of each, written by rank 0.
-    sim_.share_state();
     if (!settings_.write_files) return;  // another rank writes it
     std::vector<VtkField> extra;
     if (control_.particle_fields) extra = control_.particle_fields(sim_);
@@ -321,11 +320,7 @@ void RunSession::checkpoint() {
   // which every rank holds alike: nothing is copied. Otherwise rank 0 writes the
   // whole state.
   std::vector<CheckpointPiece> pieces;
-  if (sim_.stepping_in_shares()) {
-    pieces = write_checkpoint_pieces(index);
-  } else {
-    sim_.share_state();
-  }
+  if (sim_.stepping_in_shares()) pieces = write_checkpoint_pieces(index);
   if (!settings_.write_files) {
     last_checkpoint_ = omp_get_wtime();
     return;
