@@ -25,13 +25,28 @@ LATENCY = 2e-6           # s per message
 STEPS_PER_BUILD = 50     # the reference impact: 95 builds in its first 4,400 steps
 
 # Measured (bench/mpi_border.sh 320000 10 "2 4 8 16 32", the block in Morton order):
-# the bytes a rank sends a step, about BORDER_B x m^(2/3) for m DEs a rank
-# (1,863 B at 16 ranks, 1,894 B at 32), and the messages it sends a step, as
-# measured up to 32 ranks, taken as 20 on 64.
-BORDER_B = 1.9e3
+# the messages a rank sends a step, as measured up to 32 ranks, taken as 20 on
+# 64; and (bench/partition_cut.py on the same block) the bytes the busiest rank
+# sends a step, which the step waits for, about BORDER_B x m^(2/3) for m DEs a
+# rank (2.49 kB at 16 ranks, 2.59 kB at 32, 3.01 kB at 64; the mean rank sends
+# 1.9 kB; on a plate 6:6:1, the wall's shape, 2.16, 2.49 and 2.67 kB).
+BORDER_B = 2.6e3
 MESSAGES = {1: 0.0, 2: 1.5, 4: 4.5, 8: 9.38, 16: 14.44, 32: 18.38}
 def messages(p):
     return MESSAGES.get(p, 20.0)
+
+# Counted (bench/partition_cut.py --morton on the plate of 385,574 DEs): the
+# work of the busiest rank over the mean, against the DEs a rank: the shares are
+# whole blocks of 2,048 DEs, whose granularity tells below about 10,000 DEs a rank.
+IMBALANCE = [(6024, 1.321), (12049, 1.047), (24098, 1.030), (48196, 1.025), (96393, 1.020), (192787, 1.010)]
+def imbalance(m):
+    if m <= IMBALANCE[0][0]:
+        return IMBALANCE[0][1]
+    for (m0, i0), (m1, i1) in zip(IMBALANCE, IMBALANCE[1:]):
+        if m <= m1:
+            t = math.log(m / m0) / math.log(m1 / m0)
+            return i0 + t * (i1 - i0)
+    return IMBALANCE[-1][1]
 
 # Measured: the build of the neighbour list is 3.9 % of the reference impact's
 # step (bench/README.md); 3.65 % is the search for candidate pairs (perf, its
@@ -70,8 +85,9 @@ def step_parts(des, p, gathered):
     gathered, copied whole to rank 0 and written by it."""
     m = des / p
     compute = des / NODE_RATE
-    divided = compute * (1 - SEARCH_FRACTION - MERGE_FRACTION) / p
-    build = compute * (SEARCH_FRACTION + MERGE_FRACTION) / p
+    busiest = 1.0 if p == 1 else imbalance(m)  # the step waits for the busiest rank
+    divided = compute * (1 - SEARCH_FRACTION - MERGE_FRACTION) / p * busiest
+    build = compute * (SEARCH_FRACTION + MERGE_FRACTION) / p * busiest
     border = 0.0 if p == 1 else BORDER_B * m ** (2 / 3) / BANDWIDTH + messages(p) * LATENCY
     if p > 1:
         ghost = GHOST_OVER_STEP_DES * DE_SHARE_OF_BORDER * 80 / 72 * BORDER_B * m ** (2 / 3) / BANDWIDTH
