@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # What each MPI rank holds in memory: the bonded block on 1, 2 and 3 ranks of 1
 # thread, each rank's resident memory (VmRSS) sampled every half second: its peak
-# (the set-up, when every rank builds the whole model) and its median over the
+# (its high-water mark, VmHWM) and its median over the
 # second half of the run (the steps, when each rank holds its own interactions
 # and ghosts; docs/parallel.md).
 # usage: bench/mpi_memory.sh [N=320000] [STEPS=300] [RANKS="1 2 3"]
@@ -23,24 +23,26 @@ for ranks in $rank_counts; do
   launcher=$!
   while kill -0 "$launcher" 2> /dev/null; do
     for p in $(pgrep -P "$launcher" || true); do
-      rss=$(awk '/^VmRSS/ {print $2}' "/proc/$p/status" 2> /dev/null || true)
+      # (VmHWM, the high-water mark, catches a peak between two samples.)
+      mem=$(awk '/^VmRSS/ {rss = $2} /^VmHWM/ {hwm = $2} END {if (rss) print rss, hwm}' "/proc/$p/status" 2> /dev/null || true)
       rank=$(tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | sed -n 's/^OMPI_COMM_WORLD_RANK=//p' || true)
-      [ -n "$rss" ] && [ -n "$rank" ] && echo "$rank $rss" >> "$work/samples"
+      [ -n "$mem" ] && [ -n "$rank" ] && echo "$rank $mem" >> "$work/samples"
     done
     sleep 0.5
   done
   wait "$launcher"
   "$python" - "$work/samples" "$ranks" "$n" <<'PY'
 import collections, statistics, sys
-samples = collections.defaultdict(list)
+samples, peak = collections.defaultdict(list), collections.defaultdict(float)
 for line in open(sys.argv[1]):
-    rank, kb = line.split()
+    rank, kb, hwm = line.split()
     samples[int(rank)].append(int(kb) / 1024)
+    peak[int(rank)] = max(peak[int(rank)], int(hwm) / 1024)
 ranks, n = int(sys.argv[2]), int(sys.argv[3])
 for r in sorted(samples):
     v = samples[r]
     steps = v[len(v) // 2:]
-    print(f"{ranks} ranks, rank {r}: peak {max(v):.0f} MiB, during the steps {statistics.median(steps):.0f} MiB "
+    print(f"{ranks} ranks, rank {r}: peak {peak[r]:.0f} MiB, during the steps {statistics.median(steps):.0f} MiB "
           f"({statistics.median(steps) * 2**20 / n:.0f} B a DE; {len(v)} samples)")
 PY
 done
