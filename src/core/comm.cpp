@@ -144,6 +144,13 @@ int max_over_ranks(int value) {
   return result;
 }
 
+double max_over_ranks(double value) {
+  if (ranks() <= 1) return value;
+  double result = value;
+  MPI_Allreduce(&value, &result, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return result;
+}
+
 void sum_over_ranks(std::vector<unsigned long long>& values) {
   if (ranks() <= 1 || values.empty()) return;
   MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_UNSIGNED_LONG_LONG, MPI_SUM,
@@ -161,6 +168,7 @@ void gather_pieces(void*, std::size_t, const std::vector<std::size_t>&) {}
 void exchange(const std::vector<int>&, const std::vector<std::size_t>&, const void*, const std::vector<int>&,
               const std::vector<std::size_t>&, void*, std::size_t) {}
 int max_over_ranks(int value) { return value; }
+double max_over_ranks(double value) { return value; }
 void sum_over_ranks(std::vector<unsigned long long>&) {}
 
 #endif

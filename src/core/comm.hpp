@@ -52,6 +52,7 @@ void start(int& argc, char**& argv);
 
 // The largest of every rank's value (the same on all ranks afterwards).
 int max_over_ranks(int value);
+double max_over_ranks(double value);
 
 // Each entry summed over the ranks (the same on all ranks afterwards).
 void sum_over_ranks(std::vector<unsigned long long>& values);

@@ -10,9 +10,11 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdlib>
+#include <functional>
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #include "core/comm.hpp"
 #include "core/decomposition_exchange.hpp"
@@ -92,20 +94,101 @@ InteractionRecord record_of(const InteractionStore& s, std::size_t k) {
   return {s.first[k], s.second[k], s.history[k], s.normal_force[k], s.shear_force[k], s.moment[k]};
 }
 
-void put(InteractionStore& s, const InteractionRecord& r) {
-  s.first.push_back(r.first);
-  s.second.push_back(r.second);
-  s.history.push_back(r.history);
-  s.normal_force.push_back(r.normal_force);
-  s.shear_force.push_back(r.shear);
-  s.moment.push_back(r.moment);
-}
-
 }  // namespace
 
 int Simulation::rank_of(Index p) const {
   return static_cast<int>(std::upper_bound(rank_des_.begin(), rank_des_.end(), static_cast<std::size_t>(p)) -
                           rank_des_.begin()) - 1;
+}
+
+double Simulation::sum_in_store_blocks(const std::function<double(std::size_t)>& term) const {
+  // deterministic_sums over the whole store, which no rank holds (several ranks,
+  // each its own interactions: in rank order, the whole store's). Its blocks of
+  // kBlock interactions, numbered in the whole store: a block within this rank's
+  // own is summed here; of one split between ranks, each sends its terms, and
+  // every rank sums the block from them in order. Sent as (block, terms, values)
+  // groups, a block's sum being one value.
+  const auto [own_begin, own_end] = own_interactions();
+  const auto ranks = static_cast<std::size_t>(comm::ranks()), rank = static_cast<std::size_t>(comm::rank());
+  std::vector<unsigned long long> counts(ranks, 0);
+  counts[rank] = own_end - own_begin;
+  comm::sum_over_ranks(counts);
+  std::size_t g0 = 0;  // this rank's first interaction in the whole store
+  for (std::size_t r = 0; r < rank; ++r) g0 += counts[r];
+  const std::size_t g1 = g0 + counts[rank];
+  std::vector<double> groups;
+  for (std::size_t b = g0 / kBlock; g1 > g0 && b <= (g1 - 1) / kBlock; ++b) {
+    const std::size_t lo = std::max(g0, b * kBlock), hi = std::min(g1, (b + 1) * kBlock);
+    const bool whole = lo == b * kBlock && hi == (b + 1) * kBlock;
+    groups.push_back(static_cast<double>(b));
+    groups.push_back(whole ? 0.0 : static_cast<double>(hi - lo));
+    double acc = 0.0;
+    for (std::size_t g = lo; g < hi; ++g) {
+      const double t = term(own_begin + g - g0);
+      if (whole) acc += t;
+      else groups.push_back(t);
+    }
+    if (whole) groups.push_back(acc);
+  }
+  std::vector<unsigned long long> sizes(ranks, 0);
+  sizes[rank] = groups.size();
+  comm::sum_over_ranks(sizes);
+  std::vector<std::size_t> begin(ranks + 1, 0);
+  for (std::size_t r = 0; r < ranks; ++r) begin[r + 1] = begin[r] + sizes[r];
+  std::vector<double> all(begin[ranks]);
+  std::copy(groups.begin(), groups.end(), all.begin() + static_cast<std::ptrdiff_t>(begin[rank]));
+  comm::share_pieces(all, begin);
+  // The blocks in order (the ranks' groups in rank order are), each split one's
+  // terms from consecutive ranks, summed from 0 as deterministic_sums does.
+  double total = 0.0, block_sum = 0.0;
+  std::size_t open = SIZE_MAX;  // the split block being summed
+  for (std::size_t e = 0; e < all.size();) {
+    const auto b = static_cast<std::size_t>(all[e]), m = static_cast<std::size_t>(all[e + 1]);
+    if (open != SIZE_MAX && b != open) {
+      total += block_sum;
+      open = SIZE_MAX;
+    }
+    if (m == 0) {
+      total += all[e + 2];
+      e += 3;
+      continue;
+    }
+    if (open == SIZE_MAX) {
+      open = b;
+      block_sum = 0.0;
+    }
+    for (std::size_t i = 0; i < m; ++i) block_sum += all[e + 2 + i];
+    e += 2 + m;
+  }
+  if (open != SIZE_MAX) total += block_sum;
+  return total;
+}
+
+void Simulation::start_shares() {
+  const int ranks = comm::ranks();
+  if (ranks <= 1) return;
+  // At the set-up, before any interaction exists: whole blocks of kBlock DEs,
+  // about as many to each rank. Each rank creates the links of its share and
+  // searches its first list (initialise); assign_ranks then weighs the shares by
+  // their interactions, as at every build.
+  rank_ = comm::rank();
+  const std::size_t n = particles.size(), units = block_count(n);
+  rank_des_.assign(ranks + 1, n);
+  rank_des_[0] = 0;
+  for (int r = 1; r < ranks; ++r) rank_des_[r] = std::min(n, units * r / ranks * kBlock);
+  ranks_assigned_at_ = rebuild_count;
+  store_is_local_ = true;
+  ghost_count_ = 0;
+}
+
+void Simulation::forget_shares() {
+  // A state read whole (a checkpoint) on every rank: the shares are set at the
+  // next step, from the whole store (assign_ranks).
+  rank_des_.clear();
+  store_is_local_ = false;
+  ghost_count_ = 0;
+  ranks_assigned_at_ = -1;
+  forces_shared_ = kinematics_shared_ = true;
 }
 
 void Simulation::assign_ranks() {
@@ -228,15 +311,26 @@ void Simulation::move_own_interactions(const std::vector<std::size_t>& old_share
   }
   std::vector<std::size_t> from;
   const std::vector<InteractionRecord> in = send_to_ranks(out, sent, rank_, ranks, from);
-  InteractionStore next;
-  next.reserve(in.size() + cut[rank_ + 1] - cut[rank_]);
-  for (int q = 0; q < ranks; ++q) {
-    if (q == rank_)
-      for (std::size_t k = cut[rank_]; k < cut[rank_ + 1]; ++k) put(next, record_of(s, k));
-    else
-      for (std::size_t e = from[q]; e < from[q + 1]; ++e) put(next, in[e]);
-  }
-  std::swap(s, next);  // (its adjacency is built once the ghosts are in: set_layout)
+  // One array at a time, into one of the exact size (the store is never held
+  // twice); its adjacency is built once the ghosts are in (set_layout).
+  const auto assemble = [&](auto& v, auto&& field) {
+    std::remove_reference_t<decltype(v)> joined;
+    joined.reserve(in.size() + cut[rank_ + 1] - cut[rank_]);
+    for (int q = 0; q < ranks; ++q) {
+      if (q == rank_)
+        joined.insert(joined.end(), v.begin() + static_cast<std::ptrdiff_t>(cut[q]),
+                      v.begin() + static_cast<std::ptrdiff_t>(cut[q + 1]));
+      else
+        for (std::size_t e = from[q]; e < from[q + 1]; ++e) joined.push_back(field(in[e]));
+    }
+    v.swap(joined);
+  };
+  assemble(s.first, [](const InteractionRecord& r) { return r.first; });
+  assemble(s.second, [](const InteractionRecord& r) { return r.second; });
+  assemble(s.history, [](const InteractionRecord& r) { return r.history; });
+  assemble(s.normal_force, [](const InteractionRecord& r) { return r.normal_force; });
+  assemble(s.shear_force, [](const InteractionRecord& r) { return r.shear; });
+  assemble(s.moment, [](const InteractionRecord& r) { return r.moment; });
 }
 
 void Simulation::fetch_ghosts() {
@@ -256,11 +350,14 @@ void Simulation::fetch_ghosts() {
   }
   std::vector<std::size_t> from;
   const std::vector<InteractionRecord> in = send_to_ranks(out, sent, rank_, ranks, from);
+  // One array at a time, into one of the exact size (an insert at the front
+  // would leave up to as much again of growth slack, held through the steps).
   const auto before = [&](auto& v, auto&& field) {
-    std::remove_reference_t<decltype(v)> ghosts;
-    ghosts.reserve(in.size());
-    for (const InteractionRecord& r : in) ghosts.push_back(field(r));
-    v.insert(v.begin(), ghosts.begin(), ghosts.end());
+    std::remove_reference_t<decltype(v)> joined;
+    joined.reserve(in.size() + v.size());
+    for (const InteractionRecord& r : in) joined.push_back(field(r));
+    joined.insert(joined.end(), v.begin(), v.end());
+    v.swap(joined);
   };
   before(s.first, [](const InteractionRecord& r) { return r.first; });
   before(s.second, [](const InteractionRecord& r) { return r.second; });

@@ -10,9 +10,13 @@
 #include <cassert>
 #include <cmath>
 #include <cstdint>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <vector>
 
 #include "contact/neighbour_search.hpp"
+#include "core/comm.hpp"
 #include "core/parallel.hpp"
 #include "laws/concrete_law.hpp"
 #include "laws/interaction_step.hpp"
@@ -47,15 +51,23 @@ double Simulation::contact_kn(Index p, Index q) const {
 void Simulation::initialise() {
   const std::size_t n = particles.size();
   tan_friction_ = std::tan(deg_to_rad(params.concrete.friction_deg));
+  // On several MPI ranks each rank builds the part of the model its share of the
+  // DEs needs (docs/parallel.md): the links of which its DEs are `first`, then its
+  // first list, then the shares weighed by their interactions, the ghosts fetched.
+  start_shares();
   if (params.simulation.cohesive) create_cohesive_links();
-  initial_links_ = interactions.size();
+  std::vector<unsigned long long> links = {interactions.size()};
+  comm::sum_over_ranks(links);
+  initial_links_ = links[0];
 
   double r_min = 1e300;
   for (double r : particles.radius) r_min = std::min(r_min, r);
   // Default skin 1.0 R_min: measured on the reference impact (docs/model.md).
   const double length = n > 0 ? r_min : 1.0;
   skin_ = params.simulation.skin_m > 0.0 ? params.simulation.skin_m : 1.0 * length;
+  if (store_is_local_) interactions.build_adjacency(n, force_block_size(n));  // (the build keeps a share by it)
   rebuild_neighbours();
+  assign_ranks();
   // The time step counts as contacts the pairs within 0.3 R_min of touching,
   // whatever the skin, so that the skin changes nothing in a run.
   dt_critical = estimate_critical_dt(0.3 * length);
@@ -75,6 +87,12 @@ void Simulation::initialise() {
   elastic_ = compute_elastic_energy();
   initial_energy_ = kinetic + elastic_;
   initialised_ = true;
+#if defined(__GLIBC__)
+  // The set-up's transient arrays (the pair searches, the stores the shares
+  // replaced) freed in the middle of the heap go back to the system, which C++
+  // alone does not do: the resident memory of the steps is what they hold.
+  malloc_trim(0);
+#endif
 }
 
 void Simulation::create_cohesive_links() {
@@ -83,10 +101,17 @@ void Simulation::create_cohesive_links() {
   // pairs get a rebar link only between consecutive DEs of a bar (SPEC 3.6).
   interactions.clear();
   const ParticleStore& P = particles;
+  // (On several ranks, the pairs whose `first` is in this rank's share.)
+  const std::size_t lo = rank_begin(), hi = rank_end();
   std::vector<CandidatePair> pairs;
-  find_pairs(P.position, P.radius, params.concrete.interaction_range, 0.0, pairs);
-  std::vector<CandidatePair> rebar = rebar_pairs;
-  if (rebar.empty()) {
+  if (ranks_current())
+    find_pairs(P.position, P.radius, params.concrete.interaction_range, 0.0, pairs, lo, hi);
+  else
+    find_pairs(P.position, P.radius, params.concrete.interaction_range, 0.0, pairs);
+  std::vector<CandidatePair> rebar;
+  for (const CandidatePair& c : rebar_pairs)
+    if (c.first >= lo && c.first < hi) rebar.push_back(c);
+  if (rebar_pairs.empty()) {
     for (const CandidatePair& c : pairs) {
       if (P.material[c.first] != Material::Steel || P.material[c.second] != Material::Steel) continue;
       const double distance = (P.position[c.second] - P.position[c.first]).norm();
@@ -152,7 +177,8 @@ double Simulation::compute_elastic_energy() const {
   const ParticleStore& P = particles;
   const double ks_over_kn = params.concrete.ks_over_kn;
   // Links: the law's recoverable energy plus the shear and rolling springs.
-  const auto sums = deterministic_sums<1>(s.size(), [&](std::size_t k, auto& acc) {
+  // Interaction k's term, 0 for a contact apart.
+  const auto stored = [&](std::size_t k) -> double {
     const Index i = s.first[k], j = s.second[k];
     const double ri = P.radius[i], rj = P.radius[j];
     const double distance = (P.position[j] - P.position[i]).norm();
@@ -165,29 +191,32 @@ double Simulation::compute_elastic_energy() const {
         const double shear_energy = ks > 0.0 ? 0.5 * s.shear_force[k].squaredNorm() / ks : 0.0;
         if (h.max_closure > 0.0) {  // a compacted contact (concrete.contact_hardening)
           const ConcreteLinkConstants c = concrete_link_constants(ri, rj, reference, params.concrete, tan_friction_);
-          acc[0] += concrete_contact_stored_energy(c, h, reference - distance) + shear_energy;
-          return;
+          return concrete_contact_stored_energy(c, h, reference - distance) + shear_energy;
         }
         const double overlap = reference - distance;
-        if (overlap <= 0.0) return;
-        acc[0] += 0.5 * kn * overlap * overlap + shear_energy;
-        return;
+        if (overlap <= 0.0) return 0.0;
+        return 0.5 * kn * overlap * overlap + shear_energy;
       }
       case InteractionKind::ConcreteLink: {
         const ConcreteLinkConstants c = concrete_link_constants(ri, rj, h.d_init, params.concrete, tan_friction_);
-        acc[0] += concrete_stored_energy(c, h, distance - h.d_init) +
-                  shear_moment_stored_energy(s.shear_force[k], s.moment[k], c.shear_stiffness, c.rolling_stiffness);
-        return;
+        return concrete_stored_energy(c, h, distance - h.d_init) +
+               shear_moment_stored_energy(s.shear_force[k], s.moment[k], c.shear_stiffness, c.rolling_stiffness);
       }
       case InteractionKind::SteelLink: {
         const SteelLinkConstants c = steel_link_constants(ri, rj, h.d_init, params.steel);
-        acc[0] += steel_stored_energy(c, h, distance - h.d_init) +
-                  shear_moment_stored_energy(s.shear_force[k], s.moment[k], c.shear_stiffness, c.rolling_stiffness);
-        return;
+        return steel_stored_energy(c, h, distance - h.d_init) +
+               shear_moment_stored_energy(s.shear_force[k], s.moment[k], c.shear_stiffness, c.rolling_stiffness);
       }
     }
-  });
-  double total = sums[0];
+    return 0.0;
+  };
+  // (Adding the +0 of a contact apart changes no bit of the sum.)
+  double total = 0.0;
+  if (!store_is_local_) {
+    total = deterministic_sums<1>(s.size(), [&](std::size_t k, auto& acc) { acc[0] += stored(k); })[0];
+  } else {
+    total = sum_in_store_blocks(stored);
+  }
   const std::size_t n_walls = walls.size();
   for (const BodyContact& bc : body_contacts) {
     const Index p = bc.particle;

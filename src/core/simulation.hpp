@@ -4,6 +4,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -95,12 +96,13 @@ class Simulation {
   // The DEs this rank steps, and the interactions of which they are `first`
   // ([begin, end) of each): on several ranks the part of the state this rank
   // holds up to date after a step, over which a statistic is counted before it
-  // is summed over the ranks. Everything on one rank; before the first step
-  // (every rank holds everything), everything on rank 0 and nothing elsewhere.
+  // is summed over the ranks. Everything on one rank; after a restart, until
+  // the first step (every rank holds everything), everything on rank 0 and
+  // nothing elsewhere.
   std::pair<std::size_t, std::size_t> own_des() const;
   std::pair<std::size_t, std::size_t> own_interactions() const;
-  // Several ranks, each stepping its share of the current DEs (from the first
-  // step on): a rank then holds up to date its own DEs and interactions and the
+  // Several ranks, each stepping its share of the current DEs (from the set-up
+  // on, or from the first step after a restart): a rank then holds up to date its own DEs and interactions and the
   // DEs at their other ends, and writes its piece of each VTK snapshot and
   // checkpoint.
   bool stepping_in_shares() const { return ranks_current(); }
@@ -185,11 +187,19 @@ class Simulation {
   // store_is_local_, it holds the interactions of which this rank's DEs are
   // `first` (its own), after the ghost_count_ interactions of earlier ranks'
   // DEs whose `second` it steps (its ghosts), in store order; otherwise the
-  // whole store (on every rank before the first step and after a restart).
+  // whole store (on every rank after a restart, until the first step).
   bool store_is_local_ = false;
   std::size_t ghost_count_ = 0;
   // The whole store, up to date on every rank: each keeps its own interactions and ghosts.
   void localise_store();
+  // term(k) summed over this rank's own interactions k and every other rank's,
+  // the same bits on every rank as one rank's deterministic_sums over the whole
+  // store (several ranks, each holding its own: store_is_local_).
+  double sum_in_store_blocks(const std::function<double(std::size_t)>& term) const;
+  // The first shares, at the set-up on several ranks (by DE counts; an empty
+  // store of this rank's own), and none again after a state read whole.
+  void start_shares();
+  void forget_shares();
   // A build: drops all but this rank's own interactions, which it then merges.
   void keep_own_interactions();
   // After a build, the shares set anew: each rank's own interactions (with their

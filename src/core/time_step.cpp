@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/comm.hpp"
 #include "laws/concrete_law.hpp"
 #include "laws/steel_law.hpp"
 
@@ -55,8 +56,11 @@ double Simulation::estimate_critical_dt(double contact_margin) const {
       }
     }
   }
+  // On several ranks each rank's own DEs, all of whose interactions it holds (its
+  // own and its ghosts, in store order: the same sums), then the largest of all.
+  const auto [own_begin, own_end] = own_des();
   double lambda_max = 0.0;
-  for (std::size_t p = 0; p < n; ++p) {
+  for (std::size_t p = own_begin; p < own_end; ++p) {
     const double kn = params.concrete.young_pa * P.radius[p];
     const double ks = ks_over_kn * kn;
     const double m = P.mass[p], I = P.inertia(p), r = P.radius[p];
@@ -68,7 +72,7 @@ double Simulation::estimate_critical_dt(double contact_margin) const {
     const double wall_r = ks * r * r / I + ks * r / std::sqrt(I * m);
     lambda_max = std::max({lambda_max, lambda_translation[p] + wall_t, lambda_rotation[p] + wall_r, own_t, own_r});
   }
-  return 2.0 / std::sqrt(lambda_max);
+  return 2.0 / std::sqrt(comm::max_over_ranks(lambda_max));
 }
 
 }  // namespace demcrete

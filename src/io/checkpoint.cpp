@@ -376,6 +376,7 @@ struct CheckpointAccess {
   // After reading: what the step derives from the state (the per-DE index of
   // the interactions), as the last neighbour build left it.
   static void finish_read(Simulation& sim) {
+    sim.forget_shares();  // (those the set-up assigned: every rank now holds the whole state)
     const std::size_t n = sim.particles.size();
     sim.interactions.build_adjacency(n, Simulation::force_block_size(n));
     sim.pair_buffer_.clear();

@@ -241,8 +241,8 @@ void RunSession::snapshot() {
     particles_file = "particles_" + stem + ".pvtu";
     links_file = "links_" + stem + ".pvtu";
   } else {
-    // One rank, or several before the first step (every rank holds everything):
-    // one file of each, written by rank 0.
+    // One rank, or several after a restart before the first step (every rank
+    // holds everything): one file of each, written by rank 0.
     if (!settings_.write_files) return;  // another rank writes it
     std::vector<VtkField> extra;
     if (control_.particle_fields) extra = control_.particle_fields(sim_);

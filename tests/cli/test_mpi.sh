@@ -1,7 +1,8 @@
 # One run on 1, 2 and 3 MPI ranks, 1 and 2 threads each (and 4 ranks for the
 # block), gives the same bits (final.csv, series.csv, the sections): a bonded block, the
 # uniaxial test and 0.5 ms of the reference impact (also with the shares moved
-# at every other build of the list). A run stopped on 2 ranks, its checkpoints in
+# at every other build of the list); the energy at t = 0 of overlapping spheres,
+# set up by share, to the last bit. A run stopped on 2 ranks, its checkpoints in
 # pieces, restarts on 1 and on 3 to the same bits (the block; the reference impact
 # on 3, through its builds); killed by SIGKILL again and again on 2 ranks, it
 # restarts to the same bits; a divergence one rank finds stops every rank with
@@ -71,14 +72,13 @@ grep -q '"ranks": 3' "$WORK/block-3x2/summary.json" || fail "summary.json does n
 grep -q '"threads": 2' "$WORK/block-3x2/summary.json" || fail "summary.json does not say 2 threads"
 [ -z "$(find "$WORK/block-2x1" -name '*.h5')" ] || fail "a checkpoint was written with checkpoints off"
 # VTK snapshots at steps that are not series rows, written in pieces (each rank
-# its DEs and links, rank 0 the .pvtu listing them; the first, before the ranks
-# share the DEs out, one file): the same DEs and links as one rank's snapshots.
+# its DEs and links, rank 0 the .pvtu listing them; the first, at t = 0, too: each
+# rank holds its share from the set-up on): the same DEs and links as one rank's.
 "$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-vtk-1" --threads 1 --quiet --set simulation.vtk_every=70
 timeout 300 mpirun -np 2 "$DEMCRETE" run "${block_args[@]}" --out "$WORK/block-vtk-2" --threads 1 --quiet \
   --set simulation.vtk_every=70 || fail "2 ranks with VTK snapshots: exit $?"
 same_as "$WORK/block-vtk-1" "$WORK/block-vtk-2" "block with VTK, 2 ranks"
-cmp "$WORK/block-vtk-1/vtk/particles_00000000.vtu" "$WORK/block-vtk-2/vtk/particles_00000000.vtu" ||
-  fail "the first snapshot on 2 ranks differs from one rank's"
+[ -f "$WORK/block-vtk-2/vtk/links_00000000_1.vtu" ] || fail "no piece of rank 1 at t = 0"
 [ -f "$WORK/block-vtk-2/vtk/particles_00000140_1.vtu" ] || fail "no piece of rank 1 at step 140"
 /usr/bin/python3 "$SRC/tests/data/same_snapshots.py" "$WORK/block-vtk-1" "$WORK/block-vtk-2" ||
   fail "the snapshots on 2 ranks differ from one rank's"
@@ -114,6 +114,38 @@ PY
 export DEMCRETE_TEST_MOVE_SHARES=1 DEMCRETE_TEST_CELL_LIST=1
 check_on reference-moved "$WORK/ref-1x2" "$ref_files" "3x1" "${ref_args[@]}"
 unset DEMCRETE_TEST_MOVE_SHARES DEMCRETE_TEST_CELL_LIST
+passed=$((passed + 1))
+
+# The set-up by share: FCC spheres 1 % larger than their spacing, unbonded, so that
+# t = 0 holds the elastic energy of some 50,000 overlapping contacts (their sum
+# over the whole store's blocks of 2,048 interactions, which the ranks' shares
+# split) and the time step's bound over every DE: the same to the last bit
+# (summary.json's 17 digits) on 2 and 3 ranks as on one.
+/usr/bin/python3 - "$WORK/overlap.csv" <<'PY'
+import sys
+r, a, cells = 0.005, 0.005 * 2 * 2 ** 0.5, 13
+with open(sys.argv[1], "w") as f:
+    f.write("x,y,z,radius,vx,vy,vz,material,fixed\n")
+    for i in range(cells):
+        for j in range(cells):
+            for k in range(cells):
+                for bx, by, bz in ((0, 0, 0), (0.5, 0.5, 0), (0.5, 0, 0.5), (0, 0.5, 0.5)):
+                    f.write(f"{(i + bx) * a!r},{(j + by) * a!r},{(k + bz) * a!r},{1.01 * r!r},0,0,0,concrete,0\n")
+PY
+printf '[simulation]\ntype = "free"\nsteps = 20\ncohesive = false\nseries_every = 10\n[particles]\nfile = "overlap.csv"\n' \
+  > "$WORK/overlap.toml"
+on_ranks 1 1 "$WORK/overlap-1" "$WORK/overlap.toml"
+check_on overlap "$WORK/overlap-1" "" "2x1 3x1" "$WORK/overlap.toml"
+for r in 2 3; do
+  /usr/bin/python3 - "$WORK/overlap-1/summary.json" "$WORK/overlap-${r}x1/summary.json" <<'PY' ||
+import json, sys
+one, many = (json.load(open(p)) for p in sys.argv[1:])
+print(f"t = 0: elastic energy {one['energy_j']['initial_total']!r} J, dt {one['dt_s']!r} s")
+sys.exit(0 if one["energy_j"]["initial_total"] > 0 and one["energy_j"]["initial_total"] == many["energy_j"]["initial_total"]
+         and one["dt_s"] == many["dt_s"] and one["n_particles"] > 2 * 2048 else 1)
+PY
+    fail "the set-up on $r ranks: another elastic energy at t = 0 or time step than one rank's"
+done
 passed=$((passed + 1))
 
 # Stopped by SIGTERM on 2 ranks, continued on 1 and on 3: the bits of a run never stopped.

@@ -3,8 +3,8 @@
 the one-rank run lists, listed at the same time; the DEs (read whole, from the pieces
 of a .pvtu) with the same points and fields bit for bit, in the same order; the links
 the same set of lines (the two ends' positions, state, normal force, kind), whichever
-piece holds each. The first snapshot, before the ranks share the DEs out, is one
-file written by rank 0, as one rank writes it.
+piece holds each. Every snapshot, the first (before the first step) included, is
+in pieces, each rank's from the set-up on.
 usage: same_snapshots.py ONE_RANK_OUT MANY_RANKS_OUT"""
 import os
 import sys
@@ -61,9 +61,9 @@ def link_rows(g):
 for pvd in ["particles.pvd", "links.pvd"]:
     a, b = listed(one, pvd), listed(many, pvd)
     check([t for t, _ in a] == [t for t, _ in b], f"{pvd}: the same snapshot times")
-    for k, ((_, fa), (_, fb)) in enumerate(zip(a, b)):
+    for (_, fa), (_, fb) in zip(a, b):
         name = os.path.basename(fb)
-        check(name.endswith(".vtu" if k == 0 else ".pvtu"), f"{pvd}: {name} (the first one file, then parallel files)")
+        check(name.endswith(".pvtu"), f"{pvd}: {name} (parallel files, the first included)")
         ga, gb = grid(fa), grid(fb)
         if pvd == "particles.pvd":
             check(np.array_equal(points(ga), points(gb)), f"{name}: the DEs' positions")
