@@ -4,7 +4,9 @@
 # (its high-water mark, VmHWM) and its median over the
 # second half of the run (the steps, when each rank holds its own interactions
 # and ghosts; docs/parallel.md).
-# usage: bench/mpi_memory.sh [N=320000] [STEPS=300] [RANKS="1 2 3"]
+# RESTART=1: each run then continued from its last checkpoint on as many ranks,
+# measured alike.
+# usage: [RESTART=1] bench/mpi_memory.sh [N=320000] [STEPS=300] [RANKS="1 2 3"]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 n=${1:-320000}
@@ -17,9 +19,13 @@ source "$root/bench/mpi_oversubscribed.sh"
 source "$root/bench/block_scenario.sh"
 echo "date: $(date -I)  machine: $(nproc) cores  DEs: $n  steps: $steps  binary: $demcrete"
 write_block_scenario "$python" "$make_block" "$n" "$work" "$steps" "$steps"
-for ranks in $rank_counts; do
+# Samples the ranks of `mpirun -np RANKS ARGS...` until they end, then prints
+# each rank's figures under LABEL.
+measure() {  # label ranks args...
+  local label=$1 ranks=$2
+  shift 2
   : > "$work/samples"
-  mpirun -np "$ranks" "$demcrete" run "$work/block.toml" --out "$work/out-$ranks" --threads 1 --quiet > /dev/null &
+  mpirun -np "$ranks" "$demcrete" "$@" --threads 1 --quiet > /dev/null &
   launcher=$!
   while kill -0 "$launcher" 2> /dev/null; do
     for p in $(pgrep -P "$launcher" || true); do
@@ -31,18 +37,29 @@ for ranks in $rank_counts; do
     sleep 0.5
   done
   wait "$launcher"
-  "$python" - "$work/samples" "$ranks" "$n" <<'PY'
+  "$python" - "$work/samples" "$ranks" "$n" "$label" <<'PY'
 import collections, statistics, sys
 samples, peak = collections.defaultdict(list), collections.defaultdict(float)
 for line in open(sys.argv[1]):
     rank, kb, hwm = line.split()
     samples[int(rank)].append(int(kb) / 1024)
     peak[int(rank)] = max(peak[int(rank)], int(hwm) / 1024)
-ranks, n = int(sys.argv[2]), int(sys.argv[3])
+ranks, n, label = int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 for r in sorted(samples):
     v = samples[r]
     steps = v[len(v) // 2:]
-    print(f"{ranks} ranks, rank {r}: peak {peak[r]:.0f} MiB, during the steps {statistics.median(steps):.0f} MiB "
+    print(f"{label}: {ranks} ranks, rank {r}: peak {peak[r]:.0f} MiB, during the steps {statistics.median(steps):.0f} MiB "
           f"({statistics.median(steps) * 2**20 / n:.0f} B a DE; {len(v)} samples)")
 PY
+}
+for ranks in $rank_counts; do
+  if [ "${RESTART:-0}" = 1 ]; then
+    # A checkpoint at a third and at two thirds of the steps, then the run
+    # continued from the last one on as many ranks.
+    measure run "$ranks" run "$work/block.toml" --out "$work/out-$ranks" \
+      --set simulation.checkpoint_every_steps=$(( steps / 3 ))
+    measure restart "$ranks" run --restart "$work/out-$ranks"
+  else
+    measure run "$ranks" run "$work/block.toml" --out "$work/out-$ranks"
+  fi
 done

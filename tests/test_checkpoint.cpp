@@ -166,6 +166,19 @@ TEST(Checkpoint, InPiecesContinuesWithTheSameBits) {
   EXPECT_EQ(b.interactions.size(), m);
   EXPECT_EQ(b.damping_region, a.damping_region);
   expect_same_continuation(a, b);
+  // A check (rank 0's of both checkpoints at a restart) reads every piece but keeps
+  // no interaction; on one rank a read by share keeps them all.
+  {
+    Simulation checked = impact_on_block(), shared = impact_on_block();
+    RunRecord r1, r2;
+    read_checkpoint(path, checked, r1, KeptInteractions::None);
+    EXPECT_EQ(r1.step_count, 400);
+    EXPECT_EQ(checked.particles.size(), n);
+    EXPECT_EQ(checked.interactions.size(), 0u);
+    read_checkpoint(path, shared, r2, KeptInteractions::ByShare);
+    EXPECT_EQ(shared.interactions.size(), m);
+    EXPECT_EQ(inspect_checkpoint(path).step_count, 400);
+  }
 
   // A piece of another checkpoint in its place, or none: refused, naming the file.
   Simulation c = impact_on_block();

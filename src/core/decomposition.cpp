@@ -164,15 +164,15 @@ double Simulation::sum_in_store_blocks(const std::function<double(std::size_t)>&
   return total;
 }
 
-void Simulation::start_shares() {
+void Simulation::start_shares(std::size_t n) {
   const int ranks = comm::ranks();
   if (ranks <= 1) return;
-  // At the set-up, before any interaction exists: whole blocks of kBlock DEs,
-  // about as many to each rank. Each rank creates the links of its share and
-  // searches its first list (initialise); assign_ranks then weighs the shares by
-  // their interactions, as at every build.
+  // Before any interaction is held: whole blocks of kBlock DEs, about as many to
+  // each rank. Each rank creates the links of its share and searches its first
+  // list (initialise), or keeps those of a checkpoint (io/checkpoint.cpp);
+  // assign_ranks then weighs the shares by their interactions, as at every build.
   rank_ = comm::rank();
-  const std::size_t n = particles.size(), units = block_count(n);
+  const std::size_t units = block_count(n);
   rank_des_.assign(ranks + 1, n);
   rank_des_[0] = 0;
   for (int r = 1; r < ranks; ++r) rank_des_[r] = std::min(n, units * r / ranks * kBlock);

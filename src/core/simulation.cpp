@@ -54,7 +54,7 @@ void Simulation::initialise() {
   // On several MPI ranks each rank builds the part of the model its share of the
   // DEs needs (docs/parallel.md): the links of which its DEs are `first`, then its
   // first list, then the shares weighed by their interactions, the ghosts fetched.
-  start_shares();
+  start_shares(n);
   if (params.simulation.cohesive) create_cohesive_links();
   std::vector<unsigned long long> links = {interactions.size()};
   comm::sum_over_ranks(links);
@@ -87,10 +87,11 @@ void Simulation::initialise() {
   elastic_ = compute_elastic_energy();
   initial_energy_ = kinetic + elastic_;
   initialised_ = true;
+  release_freed_memory();  // the set-up's searches, the stores the shares replaced
+}
+
+void release_freed_memory() {
 #if defined(__GLIBC__)
-  // The set-up's transient arrays (the pair searches, the stores the shares
-  // replaced) freed in the middle of the heap go back to the system, which C++
-  // alone does not do: the resident memory of the steps is what they hold.
   malloc_trim(0);
 #endif
 }

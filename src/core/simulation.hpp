@@ -196,9 +196,9 @@ class Simulation {
   // the same bits on every rank as one rank's deterministic_sums over the whole
   // store (several ranks, each holding its own: store_is_local_).
   double sum_in_store_blocks(const std::function<double(std::size_t)>& term) const;
-  // The first shares, at the set-up on several ranks (by DE counts; an empty
-  // store of this rank's own), and none again after a state read whole.
-  void start_shares();
+  // The first shares of n DEs, at the set-up or a restart on several ranks (by DE
+  // counts; an empty store of this rank's own), and none after a state read whole.
+  void start_shares(std::size_t n);
   void forget_shares();
   // A build: drops all but this rank's own interactions, which it then merges.
   void keep_own_interactions();
@@ -299,5 +299,10 @@ class Simulation {
   bool first_evaluation_ = true;
   bool rebuild_requested_ = false;
 };
+
+// Hands the memory freed in the middle of the heap back to the system (glibc's
+// malloc_trim; C++ alone keeps it resident), after a set-up or a read whose
+// transient arrays the steps do not need.
+void release_freed_memory();
 
 }  // namespace demcrete

@@ -7,13 +7,16 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <tuple>
 #include <type_traits>
 
 #include <fmt/format.h>
 
+#include "core/comm.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_hdf5.hpp"
 
@@ -373,10 +376,42 @@ struct CheckpointAccess {
     }
   }
 
+  // The first shares of the n DEs the pieces hold, for a read by share (whole
+  // blocks of about as many DEs each): this rank's [begin, end).
+  static std::pair<std::size_t, std::size_t> first_share(Simulation& sim, std::size_t n) {
+    sim.start_shares(n);
+    return {sim.rank_begin(), sim.rank_end()};
+  }
+
+  // The interactions read from `from` on kept if their `first` is in [lo, hi).
+  static void keep_interactions(Simulation& sim, std::size_t from, std::size_t lo, std::size_t hi) {
+    auto& S = sim.interactions;
+    const std::size_t n = S.size();
+    std::vector<std::uint8_t> kept(n - from);
+    for (std::size_t k = from; k < n; ++k) kept[k - from] = S.first[k] >= lo && S.first[k] < hi;
+    const auto compact = [&](auto& v) {
+      std::size_t out = from;
+      for (std::size_t k = from; k < v.size(); ++k)
+        if (kept[k - from]) v[out++] = v[k];
+      v.resize(out);
+    };
+    S.for_each_array(compact);
+    compact(sim.apart_wake_);
+  }
+
+  // After a read by share: the shares set from the interactions every rank kept,
+  // as at a build (core/decomposition.cpp), every rank at once.
+  static void share_out(Simulation& sim) {
+    sim.fresh_.assign(sim.particles.size(), 1);  // (every DE read: up to date on every rank)
+    sim.ranks_assigned_at_ = -1;
+    sim.assign_ranks();
+    release_freed_memory();  // the pieces read, the set-up's store replaced
+  }
+
   // After reading: what the step derives from the state (the per-DE index of
   // the interactions), as the last neighbour build left it.
-  static void finish_read(Simulation& sim) {
-    sim.forget_shares();  // (those the set-up assigned: every rank now holds the whole state)
+  static void finish_read(Simulation& sim, bool by_share) {
+    if (!by_share) sim.forget_shares();  // (those the set-up assigned: every rank holds the whole state)
     const std::size_t n = sim.particles.size();
     sim.interactions.build_adjacency(n, Simulation::force_block_size(n));
     sim.pair_buffer_.clear();
@@ -452,7 +487,7 @@ std::uint64_t check_header(Reader& r, const char* format_name, std::int64_t& for
 
 }  // namespace
 
-void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record) {
+void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record, KeptInteractions kept) {
   Reader r(path);
   std::int64_t format = 0;
   const std::uint64_t checksum = check_header(r, kFormatName, format);
@@ -460,10 +495,17 @@ void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record
   CheckpointAccess::visit(r, sim, format == kCheckpointPiecesFormat ? &pieces : nullptr);
   visit_record(r, record);
   if (r.checksum.hash != checksum) r.fail("damaged: the checksum of its data does not match the one it records");
+  const bool by_share = kept == KeptInteractions::ByShare && !pieces.empty() && comm::ranks() > 1;
   if (!pieces.empty()) {
     // The DEs and the interactions, piece after piece in rank order, each the one this file lists.
     const fs::path folder = fs::path(path).parent_path();
-    std::size_t des = 0, interactions = 0;  // read so far
+    std::size_t des = 0, interactions = 0;  // read so far (the interactions: kept so far)
+    std::size_t all_des = 0, interactions_read = 0;
+    for (const CheckpointPiece& listed : pieces) all_des += static_cast<std::size_t>(std::max<std::int64_t>(0, listed.des));
+    // The interactions kept: those whose `first` is in [keep_lo, keep_hi).
+    std::size_t keep_lo = 0, keep_hi = SIZE_MAX;
+    if (kept == KeptInteractions::None) keep_hi = 0;
+    if (by_share) std::tie(keep_lo, keep_hi) = CheckpointAccess::first_share(sim, all_des);
     for (std::size_t k = 0; k < pieces.size(); ++k) {
       const CheckpointPiece& listed = pieces[k];
       const std::string file = (folder / listed.file).string();
@@ -494,6 +536,14 @@ void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record
         p.fail("damaged: it holds " + std::to_string(piece_des) + " DEs and " + std::to_string(piece_interactions) +
                " interactions, its checkpoint lists " + std::to_string(listed.des) + " and " +
                std::to_string(listed.interactions));
+      // Every interaction read checked, the kept ones and the others.
+      const InteractionStore& S = sim.interactions;
+      for (std::size_t q = interactions; q < S.size(); ++q)
+        if (S.first[q] >= S.second[q] || S.second[q] >= all_des)
+          p.fail("damaged: interaction " + std::to_string(interactions_read + q - interactions) +
+                 " names DEs out of order or range");
+      interactions_read += piece_interactions;
+      if (keep_lo > 0 || keep_hi < SIZE_MAX) CheckpointAccess::keep_interactions(sim, interactions, keep_lo, keep_hi);
       des = sim.particles.size();
       interactions = sim.interactions.size();
     }
@@ -505,7 +555,8 @@ void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record
   for (std::size_t k = 0; k < sim.interactions.size(); ++k)
     if (sim.interactions.first[k] >= sim.interactions.second[k] || sim.interactions.second[k] >= n)
       r.fail("damaged: interaction " + std::to_string(k) + " names DEs out of order or range");
-  CheckpointAccess::finish_read(sim);
+  CheckpointAccess::finish_read(sim, by_share);
+  if (by_share) CheckpointAccess::share_out(sim);
   record.step_count = sim.step_count;
   record.time = sim.time;
 }
@@ -549,7 +600,7 @@ void remove_unlisted_checkpoint_pieces(const std::string& folder) {
 RunRecord inspect_checkpoint(const std::string& path) {
   Simulation scratch;
   RunRecord record;
-  read_checkpoint(path, scratch, record);
+  read_checkpoint(path, scratch, record, KeptInteractions::None);
   return record;
 }
 

@@ -105,9 +105,19 @@ void remove_unlisted_checkpoint_pieces(const std::string& folder);
 // parameters of the scenario it came from (a rebuilt run): the file holds no
 // parameter. Throws CheckpointError when the file is not one of this version's
 // checkpoints or fails its checksum.
-void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record);
+//
+// What of the interactions the pieces hold `sim` keeps (each piece checked whole
+// first): all; on several MPI ranks, with ByShare, those whose `first` is in
+// this rank's first share (whole blocks of about as many DEs), which every rank
+// reads at once, then the shares set as at a build (the ghosts fetched): no rank
+// holds the whole store; or none (a check). A checkpoint of one file (written by
+// one rank) is kept whole.
+enum class KeptInteractions { All, ByShare, None };
+void read_checkpoint(const std::string& path, Simulation& sim, RunRecord& record,
+                     KeptInteractions kept = KeptInteractions::All);
 
-// Checks a checkpoint whole (format, version, checksums, its pieces) and returns its record.
+// Checks a checkpoint whole (format, version, checksums, its pieces) and returns
+// its record, holding one piece's interactions at a time.
 RunRecord inspect_checkpoint(const std::string& path);
 
 // The newest valid checkpoint-*.h5 in a run folder (or `path` itself if it names

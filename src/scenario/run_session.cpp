@@ -166,7 +166,7 @@ RunSession::RunSession(Simulation& sim, LoopControl control, RunSettings setting
   record_.source = settings_.source;
   const bool restart = !settings_.restart_from.empty();
   if (restart) {
-    read_checkpoint(settings_.restart_from, sim_, record_);
+    read_checkpoint(settings_.restart_from, sim_, record_, KeptInteractions::ByShare);
     if (control_.restore_state) control_.restore_state(record_.scenario_state);
     result_.max_abs_balance_error = record_.max_abs_balance_error;
     result_.final_balance_error = record_.final_balance_error;
