@@ -94,6 +94,17 @@ InteractionRecord record_of(const InteractionStore& s, std::size_t k) {
   return {s.first[k], s.second[k], s.history[k], s.normal_force[k], s.shear_force[k], s.moment[k]};
 }
 
+// fn(array, field) for each array of the store and the field of a record it holds.
+template <class Fn>
+void each_array_and_field(InteractionStore& s, Fn&& fn) {
+  fn(s.first, &InteractionRecord::first);
+  fn(s.second, &InteractionRecord::second);
+  fn(s.history, &InteractionRecord::history);
+  fn(s.normal_force, &InteractionRecord::normal_force);
+  fn(s.shear_force, &InteractionRecord::shear);
+  fn(s.moment, &InteractionRecord::moment);
+}
+
 }  // namespace
 
 int Simulation::rank_of(Index p) const {
@@ -313,7 +324,7 @@ void Simulation::move_own_interactions(const std::vector<std::size_t>& old_share
   const std::vector<InteractionRecord> in = send_to_ranks(out, sent, rank_, ranks, from);
   // One array at a time, into one of the exact size (the store is never held
   // twice); its adjacency is built once the ghosts are in (set_layout).
-  const auto assemble = [&](auto& v, auto&& field) {
+  each_array_and_field(s, [&](auto& v, auto field) {
     std::remove_reference_t<decltype(v)> joined;
     joined.reserve(in.size() + cut[rank_ + 1] - cut[rank_]);
     for (int q = 0; q < ranks; ++q) {
@@ -321,16 +332,10 @@ void Simulation::move_own_interactions(const std::vector<std::size_t>& old_share
         joined.insert(joined.end(), v.begin() + static_cast<std::ptrdiff_t>(cut[q]),
                       v.begin() + static_cast<std::ptrdiff_t>(cut[q + 1]));
       else
-        for (std::size_t e = from[q]; e < from[q + 1]; ++e) joined.push_back(field(in[e]));
+        for (std::size_t e = from[q]; e < from[q + 1]; ++e) joined.push_back(in[e].*field);
     }
     v.swap(joined);
-  };
-  assemble(s.first, [](const InteractionRecord& r) { return r.first; });
-  assemble(s.second, [](const InteractionRecord& r) { return r.second; });
-  assemble(s.history, [](const InteractionRecord& r) { return r.history; });
-  assemble(s.normal_force, [](const InteractionRecord& r) { return r.normal_force; });
-  assemble(s.shear_force, [](const InteractionRecord& r) { return r.shear; });
-  assemble(s.moment, [](const InteractionRecord& r) { return r.moment; });
+  });
 }
 
 void Simulation::fetch_ghosts() {
@@ -352,19 +357,13 @@ void Simulation::fetch_ghosts() {
   const std::vector<InteractionRecord> in = send_to_ranks(out, sent, rank_, ranks, from);
   // One array at a time, into one of the exact size (an insert at the front
   // would leave up to as much again of growth slack, held through the steps).
-  const auto before = [&](auto& v, auto&& field) {
+  each_array_and_field(s, [&](auto& v, auto field) {
     std::remove_reference_t<decltype(v)> joined;
     joined.reserve(in.size() + v.size());
-    for (const InteractionRecord& r : in) joined.push_back(field(r));
+    for (const InteractionRecord& r : in) joined.push_back(r.*field);
     joined.insert(joined.end(), v.begin(), v.end());
     v.swap(joined);
-  };
-  before(s.first, [](const InteractionRecord& r) { return r.first; });
-  before(s.second, [](const InteractionRecord& r) { return r.second; });
-  before(s.history, [](const InteractionRecord& r) { return r.history; });
-  before(s.normal_force, [](const InteractionRecord& r) { return r.normal_force; });
-  before(s.shear_force, [](const InteractionRecord& r) { return r.shear; });
-  before(s.moment, [](const InteractionRecord& r) { return r.moment; });
+  });
   ghost_count_ = in.size();
 }
 
