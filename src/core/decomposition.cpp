@@ -120,13 +120,10 @@ double Simulation::sum_in_store_blocks(const std::function<double(std::size_t)>&
   // every rank sums the block from them in order. Sent as (block, terms, values)
   // groups, a block's sum being one value.
   const auto [own_begin, own_end] = own_interactions();
-  const auto ranks = static_cast<std::size_t>(comm::ranks()), rank = static_cast<std::size_t>(comm::rank());
-  std::vector<unsigned long long> counts(ranks, 0);
-  counts[rank] = own_end - own_begin;
-  comm::sum_over_ranks(counts);
-  std::size_t g0 = 0;  // this rank's first interaction in the whole store
-  for (std::size_t r = 0; r < rank; ++r) g0 += counts[r];
-  const std::size_t g1 = g0 + counts[rank];
+  const int ranks = comm::ranks(), rank = comm::rank();
+  // This rank's interactions in the whole store: [g0, g1).
+  const std::size_t g0 = exchange::piece_begins(own_end - own_begin, rank, ranks)[rank];
+  const std::size_t g1 = g0 + (own_end - own_begin);
   std::vector<double> groups;
   for (std::size_t b = g0 / kBlock; g1 > g0 && b <= (g1 - 1) / kBlock; ++b) {
     const std::size_t lo = std::max(g0, b * kBlock), hi = std::min(g1, (b + 1) * kBlock);
@@ -141,14 +138,8 @@ double Simulation::sum_in_store_blocks(const std::function<double(std::size_t)>&
     }
     if (whole) groups.push_back(acc);
   }
-  std::vector<unsigned long long> sizes(ranks, 0);
-  sizes[rank] = groups.size();
-  comm::sum_over_ranks(sizes);
-  std::vector<std::size_t> begin(ranks + 1, 0);
-  for (std::size_t r = 0; r < ranks; ++r) begin[r + 1] = begin[r] + sizes[r];
-  std::vector<double> all(begin[ranks]);
-  std::copy(groups.begin(), groups.end(), all.begin() + static_cast<std::ptrdiff_t>(begin[rank]));
-  comm::share_pieces(all, begin);
+  std::vector<std::size_t> begin;
+  const std::vector<double> all = exchange::every_rank_pieces(groups, rank, ranks, begin);
   // The blocks in order (the ranks' groups in rank order are), each split one's
   // terms from consecutive ranks, summed from 0 as deterministic_sums does.
   double total = 0.0, block_sum = 0.0;

@@ -86,8 +86,8 @@ class Simulation {
   // them. The interactions stay with their ranks: what
   // reads them counts each rank's own and sums the counts or gathers the rows
   // (the link statistics, the sections, the damage per DE). Every rank must call
-  // it at the same point of the run. Nothing to do on one rank, nor before the
-  // first step (every rank holds everything).
+  // it at the same point of the run. Nothing to do on one rank, nor while every
+  // rank holds everything (after a restart, until the first step).
   void gather_des();
   // The same into every rank (positions, velocities, spins, forces and torques):
   // between samples a rank's copy of another rank's DE is up to date only if it
